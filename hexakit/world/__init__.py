@@ -1,6 +1,7 @@
 """The 2.5D world: the only package that imports pymunk.
 
-- :mod:`~hexakit.world.obstacles` -- boxes, circles, convex polygons with a height.
+- :mod:`~hexakit.world.obstacles` -- boxes, circles, convex polygons over a z-range.
+- :mod:`~hexakit.world.terrain` -- the ground's height: flat, heightmap, ramp, rough.
 - :mod:`~hexakit.world.world` -- the pymunk space, the robot body, contacts, queries.
 - :mod:`~hexakit.world.sensors` -- ray-cast proximity sensors, the paper's layout.
 - :mod:`~hexakit.world.scenario` -- the scenario TOML format and the built-in scenes.
@@ -17,6 +18,7 @@ from hexakit.world.scenario import (
     parse_scenario,
 )
 from hexakit.world.sensors import ProximityReading, ProximitySensors, SensorMount, paper_layout
+from hexakit.world.terrain import FlatGround, Heightmap, Ramp, Rough, Terrain
 from hexakit.world.world import ARENA_WALL, Arena, Contact, World, robot_radius
 
 __all__ = [
@@ -26,13 +28,18 @@ __all__ = [
     "Box",
     "Circle",
     "Contact",
+    "FlatGround",
+    "Heightmap",
     "Obstacle",
     "Polygon",
     "ProximityReading",
     "ProximitySensors",
+    "Ramp",
+    "Rough",
     "Scenario",
     "ScenarioError",
     "SensorMount",
+    "Terrain",
     "World",
     "load_scenario",
     "paper_layout",

@@ -1,8 +1,11 @@
-"""Obstacles: boxes, circles and convex polygons extruded to a height (the 2.5D part).
+"""Obstacles: boxes, circles and convex polygons extruded over a z-range (the 2.5D part).
 
 Plain geometry, no pymunk: the world turns these into static pymunk shapes, the plots
 draw them, the scenario loader checks them. Coordinates are metres in the world frame
-(z up, so the outline lies on the ground and the obstacle rises ``height`` above it).
+(z up): every obstacle spans ``z_min`` ≤ z ≤ ``height`` above the ground, its outline the
+same at every height. ``z_min = 0`` (the default) stands on the ground; ``z_min > 0`` is a
+table top or a beam the robot may pass under. :func:`overlaps_band` says whether an
+obstacle's z-range meets a band of heights (a sensor's beam, the body box).
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ FloatArray = NDArray[np.float64]
 @dataclass(frozen=True)
 class Box:
     """A box centred at (x, y), ``width`` along its own x, ``depth`` along its own y,
-    turned by ``yaw`` (rad, counter-clockwise), ``height`` tall. Metres."""
+    turned by ``yaw`` (rad, counter-clockwise), from ``z_min`` up to ``height``. Metres."""
 
     x: float
     y: float
@@ -27,6 +30,7 @@ class Box:
     depth: float
     yaw: float
     height: float
+    z_min: float = 0.0
 
     def outline(self) -> FloatArray:
         """Corners ``(4, 2)``, counter-clockwise, metres."""
@@ -43,12 +47,13 @@ class Box:
 
 @dataclass(frozen=True)
 class Circle:
-    """A cylinder of ``radius`` centred at (x, y), ``height`` tall. Metres."""
+    """A cylinder of ``radius`` centred at (x, y), from ``z_min`` up to ``height``. Metres."""
 
     x: float
     y: float
     radius: float
     height: float
+    z_min: float = 0.0
 
     def outline(self, n: int = 48) -> FloatArray:
         """A polygon ``(n, 2)`` tracing the circle, counter-clockwise (for drawing)."""
@@ -63,10 +68,11 @@ class Circle:
 
 @dataclass(frozen=True)
 class Polygon:
-    """A convex prism: ``points`` (x, y) on the ground in either winding, ``height`` tall."""
+    """A convex prism: ``points`` (x, y) in either winding, from ``z_min`` up to ``height``."""
 
     points: tuple[tuple[float, float], ...]
     height: float
+    z_min: float = 0.0
 
     def outline(self) -> FloatArray:
         """Vertices ``(k, 2)``, counter-clockwise, metres."""
@@ -88,6 +94,11 @@ class Polygon:
 
 
 Obstacle = Box | Circle | Polygon
+
+
+def overlaps_band(obstacle: Obstacle, z_low: float, z_high: float) -> bool:
+    """True when the obstacle's z-range [z_min, height] meets the band [z_low, z_high] (m)."""
+    return obstacle.z_min <= z_high and obstacle.height >= z_low
 
 
 def signed_area(points: FloatArray) -> float:

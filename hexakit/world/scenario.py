@@ -23,7 +23,8 @@ Metres and seconds; degrees at this edge only (``heading_deg``, ``yaw_deg``,
     width = 0.4             # along the box's own x
     depth = 0.4             # along the box's own y
     yaw_deg = 0.0
-    height = 0.3
+    height = 0.3            # top (m)
+    z_min = 0.0             # bottom (m), optional: > 0 for a table top to pass under
 
     [[obstacles]]
     kind = "circle"
@@ -61,6 +62,12 @@ Optional tables (every key optional, defaults shown):
     noise_std_m = 0.0
     rear = false            # add a rear-facing sensor
 
+    [terrain]               # the ground's height (hexakit.world.terrain): absent = flat
+    kind = "ramp"           # flat | heightmap | ramp | rough, each with its own keys
+    x_start = 1.0
+    x_end = 2.0
+    rise_m = 0.176
+
     [controller]            # which controller walks, and its own parameters
     name = "iwa"            # any registered name (`hexakit controllers`); absent: the default
     speed_mps = 0.1         # every other key is one of that controller's parameters
@@ -92,6 +99,7 @@ from hexakit.errors import ScenarioError
 from hexakit.geometry import HexapodGeometry
 from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, distance_to, is_convex
 from hexakit.world.sensors import SensorMount, paper_layout
+from hexakit.world.terrain import FlatGround, Terrain, terrain_from_table
 from hexakit.world.world import ARENA_WALL_HALF_M, Arena
 
 BUILTIN_SCENARIOS = ("front", "front-right", "front-left", "multi")
@@ -197,6 +205,8 @@ class Scenario:
     gait: GaitOptions = field(default_factory=GaitOptions)
     sensors: SensorOptions = field(default_factory=SensorOptions)
     controller: ControllerTable = field(default_factory=ControllerTable)
+    terrain: Terrain = field(default_factory=FlatGround)
+    """The ground's height (:mod:`hexakit.world.terrain`); flat when absent."""
     source: str = "<memory>"
     """Where it came from: a file path, or ``builtin:NAME``."""
     text: str = ""
@@ -206,6 +216,9 @@ class Scenario:
 def _obstacle(r: TableReader) -> Obstacle:
     kind = r.string("kind", choices=("box", "circle", "polygon"))
     height = r.number("height", positive=True, maximum=MAX_SIZE_M, minimum=MIN_SIZE_M)
+    z_min = r.number("z_min", 0.0, non_negative=True, maximum=MAX_SIZE_M)
+    if not z_min < height:
+        raise r.fail("z_min", f"a bottom from 0 up to below the top, height = {height:g} m", z_min)
     ob: Obstacle
     if kind == "box":
         ob = Box(
@@ -215,6 +228,7 @@ def _obstacle(r: TableReader) -> Obstacle:
             r.number("depth", positive=True, maximum=MAX_SIZE_M, minimum=MIN_SIZE_M),
             math.radians(r.number("yaw_deg", 0.0, magnitude=MAX_ANGLE_DEG)),
             height,
+            z_min,
         )
     elif kind == "circle":
         ob = Circle(
@@ -222,6 +236,7 @@ def _obstacle(r: TableReader) -> Obstacle:
             r.number("y", magnitude=MAX_COORDINATE_M),
             r.number("radius", positive=True, maximum=MAX_SIZE_M, minimum=MIN_SIZE_M),
             height,
+            z_min,
         )
     else:
         r.used.add("points")
@@ -257,7 +272,7 @@ def _obstacle(r: TableReader) -> Obstacle:
         )
         if area < MIN_SIZE_M**2:
             raise r.fail("points", f"a polygon of area >= {MIN_SIZE_M**2:g} m²", pts)
-        ob = Polygon(points, height)
+        ob = Polygon(points, height, z_min)
     r.done()
     return ob
 
@@ -364,6 +379,9 @@ def parse_scenario(
         ctrl_name = c.string("name") if c.has("name") else None
         params = {k: v for k, v in c.table.items() if k != "name"}
         controller = ControllerTable(ctrl_name, params, source)
+    terrain: Terrain = FlatGround()
+    if (tr := top.sub("terrain")) is not None:
+        terrain = terrain_from_table(tr)
     top.done()
 
     if robot_radius_m is None:
@@ -403,6 +421,7 @@ def parse_scenario(
         gait,
         sensors,
         controller,
+        terrain,
         source,
         text,
     )
