@@ -1,0 +1,300 @@
+"""What lies ahead, in height: walk on, step over, crouch under, or go around (``iwa``'s B5).
+
+The paper says its robot combines turning and side-stepping "with changes of body
+height" in scenes with many obstacles, and gives no rule for it. This module is our
+rule, for the extended ``iwa`` (:mod:`hexakit.iwa.algorithm`, switch ``body_height``).
+
+The robot sees heights with its forward beams (:func:`forward_beams`): horizontal beams
+at several heights, and a beam tilted down that meets flat ground a little ahead. A beam
+``b`` that reads ``d`` short of its range hit something at
+
+    along = b.x_m + d·cos(b.tilt_rad)          (m ahead of the body centre)
+    z     = b.height_m − d·sin(b.tilt_rad)     (m above the ground under the robot)
+
+and a horizontal beam that reads its full range proves the space at its height free.
+From these points :func:`assess` tells what is ahead (:class:`Ahead`):
+
+  clear     nothing within ``look_ahead_m``.
+  ground    the hits lie on rising ground no steeper than ``max_slope_deg`` (two or more
+            points, each higher and farther than the last): walk on; it is not an
+            obstacle, so the paper's rules must not see it.
+  low       every hit is below a horizontal beam that reads free, and that beam is at
+            most ``max_step_m`` up: the obstacle's top is proven below it, so raise the
+            swing above it and walk over (the feet may stand on what is low enough).
+  overhang  every hit is above a horizontal beam that reads free, and the robot crouched
+            by at most ``max_crouch_m`` fits below that beam: crouch and walk under.
+  blocked   anything else: an obstacle the body or legs would hit, at ``distance_m``;
+            the paper's rules take it as the front reading, and go around.
+
+Each decision needs proof from a free beam, so what the beams cannot tell apart is
+"blocked" and gone around: the safe reading. Once the robot steps over or crouches it
+keeps that posture (:class:`Posture`) until its centre is ``hold_past_m`` beyond where
+it first saw the obstacle, since the beams lose sight of what passes under them.
+
+Heights are metres above the ground under the robot, distances metres along the body's
+x axis (REP 103), angles radians (``max_slope_deg`` at this edge).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from hexakit.errors import InputError
+
+FORWARD_BEARING_RAD = math.radians(15.0)
+"""A beam whose centre is within this of the body's +x looks ahead."""
+
+
+class Beam(NamedTuple):
+    """One forward beam and its reading."""
+
+    name: str
+    x_m: float
+    """Mount position along the body's x axis (m)."""
+    height_m: float
+    """Mount height above the ground under the robot (m)."""
+    tilt_rad: float
+    """Downward tilt of the beam (rad, 0 horizontal, positive down)."""
+    range_m: float
+    reading_m: float
+
+
+class Ahead(NamedTuple):
+    """What :func:`assess` found ahead."""
+
+    kind: str
+    """``clear``, ``ground``, ``low``, ``overhang`` or ``blocked``."""
+    distance_m: float
+    """From the front of the body (the largest beam ``x_m``) to the nearest hit (m); inf
+    when clear or ground."""
+    bound_m: float
+    """``low``: the free beam's height, above the obstacle's top; ``overhang``: the free
+    beam's height, below its underside (m). NaN otherwise."""
+    cause: str
+    z_low_m: float = math.nan
+    """The lowest hit (m above the ground); NaN when nothing was hit."""
+    z_high_m: float = math.nan
+    """The highest hit (m above the ground); NaN when nothing was hit."""
+
+
+@dataclass(frozen=True)
+class HeightParams:
+    """How the robot reads heights and how far it may change its own.
+
+    Attributes
+    ----------
+    look_ahead_m : float, m
+        Hits farther than this ahead of the body's front are not acted on yet.
+    ground_tolerance_m : float, m
+        A tilted beam reading within this of the flat-ground distance h / sin(tilt) sees
+        the ground.
+    max_slope_deg : float, deg
+        The steepest rising ground the robot walks on.
+    max_step_m : float, m
+        The highest swing the gait can make (and so the highest obstacle stepped over).
+    step_margin_m : float, m
+        The swing clears a proven top by this.
+    robot_top_m : float, m
+        The standing robot's top above the ground (its knees).
+    max_crouch_m : float, m
+        The most the body may be lowered and still walk.
+    crouch_margin_m : float, m
+        The crouched top stays this far below a proven free height.
+    hold_past_m : float, m
+        A posture is kept until the body centre is this far beyond where the obstacle
+        was first seen.
+    """
+
+    look_ahead_m: float = 0.45
+    ground_tolerance_m: float = 0.02
+    max_slope_deg: float = 15.0
+    max_step_m: float = 0.06
+    step_margin_m: float = 0.015
+    robot_top_m: float = 0.138
+    max_crouch_m: float = 0.03
+    crouch_margin_m: float = 0.005
+    hold_past_m: float = 0.45
+
+    def __post_init__(self) -> None:
+        for name, v in vars(self).items():
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise InputError(f"HeightParams.{name} must be a finite number, got {v!r}")
+            if v < 0 or (v == 0 and name in ("look_ahead_m", "max_slope_deg", "robot_top_m")):
+                raise InputError(f"HeightParams.{name} must be positive, got {v!r}")
+        if not self.max_slope_deg < 60.0:
+            raise InputError(
+                f"HeightParams.max_slope_deg must be below 60, got {self.max_slope_deg}"
+            )
+
+
+def forward_beams(
+    names: tuple[str, ...],
+    readings: object,
+    sensors: tuple[object, ...],
+    height_offset_m: float = 0.0,
+) -> list[Beam]:
+    """The beams among ``sensors`` that look ahead, with their readings.
+
+    ``sensors`` are :class:`~hexakit.iwa.interface.SensorInfo` (name, bearing, x, height,
+    tilt, range), ``readings`` the observation's array in the order of ``names``. The
+    sensors ride on the body: ``height_offset_m`` (the body's commanded height offset)
+    is added to each mount height.
+    """
+    values = [float(r) for r in readings]  # type: ignore[attr-defined]
+    index = {n: i for i, n in enumerate(names)}
+    out = []
+    for s in sensors:
+        name = s.name  # type: ignore[attr-defined]
+        if name not in index or abs(s.bearing_rad) > FORWARD_BEARING_RAD:  # type: ignore[attr-defined]
+            continue
+        out.append(
+            Beam(
+                name,
+                s.x_m,  # type: ignore[attr-defined]
+                s.height_m + height_offset_m,  # type: ignore[attr-defined]
+                s.tilt_rad,  # type: ignore[attr-defined]
+                s.range_m,  # type: ignore[attr-defined]
+                values[index[name]],
+            )
+        )
+    return out
+
+
+def _hit_point(b: Beam) -> tuple[float, float]:
+    return b.x_m + b.reading_m * math.cos(b.tilt_rad), b.height_m - b.reading_m * math.sin(
+        b.tilt_rad
+    )
+
+
+def assess(beams: list[Beam], p: HeightParams | None = None) -> Ahead:
+    """Classify what is ahead from the forward beams (see the module docstring)."""
+    p = p or HeightParams()
+    if not beams:
+        return Ahead("clear", math.inf, math.nan, "no forward beams")
+    front_x = max(b.x_m for b in beams)
+    points: list[tuple[float, float, str]] = []
+    free_heights: list[float] = []
+    for b in beams:
+        hit = b.reading_m < b.range_m * (1.0 - 1e-6)
+        horizontal = abs(b.tilt_rad) < 1e-6
+        if horizontal and (not hit or b.x_m + b.reading_m - front_x > p.look_ahead_m):
+            free_heights.append(b.height_m)  # free within the look-ahead at this height
+        if not hit:
+            continue
+        if not horizontal and b.tilt_rad > 0:
+            ground_d = b.height_m / math.sin(b.tilt_rad)
+            if abs(b.reading_m - ground_d) <= p.ground_tolerance_m or b.reading_m > ground_d:
+                continue  # the flat ground (or a hollow), not an obstacle
+        along, z = _hit_point(b)
+        if along - front_x <= p.look_ahead_m:
+            points.append((along, z, b.name))
+    if not points:
+        return Ahead("clear", math.inf, math.nan, "nothing within look-ahead")
+    nearest = min(a for a, _, _ in points) - front_x
+    names = ", ".join(n for _, _, n in sorted(points))
+    z_low = min(z for _, z, _ in points)
+    z_high = max(z for _, z, _ in points)
+    if len(points) >= 2:
+        ordered = sorted(points)
+        tan_max = math.tan(math.radians(p.max_slope_deg))
+        rising = all(
+            a1 - a0 > 1e-3 and 0.0 <= (z1 - z0) / (a1 - a0) <= tan_max
+            for (a0, z0, _), (a1, z1, _) in itertools.pairwise(ordered)
+        )
+        if rising and ordered[0][1] <= tan_max * max(ordered[0][0] - front_x, 0.0) + 0.01:
+            return Ahead(
+                "ground", math.inf, math.nan, f"rising ground seen by {names}", z_low, z_high
+            )
+    above = [h for h in free_heights if h >= z_high]
+    if above and min(above) + p.step_margin_m <= p.max_step_m:
+        top = min(above)
+        cause = f"{names} hit below {top:.3f} m, which reads free"
+        return Ahead("low", nearest, top, cause, z_low, z_high)
+    below = [h for h in free_heights if h < z_low]
+    if below:
+        free = max(below)
+        needed = p.robot_top_m + p.crouch_margin_m - free
+        if needed <= p.max_crouch_m:
+            cause = f"{names} hit above {free:.3f} m, which reads free"
+            return Ahead("overhang", nearest, free, cause, z_low, z_high)
+    return Ahead("blocked", nearest, math.nan, f"{names} hit at {nearest:.2f} m", z_low, z_high)
+
+
+@dataclass
+class Posture:
+    """The body-height posture the robot holds: ``stand``, ``step`` or ``crouch``.
+
+    :meth:`update` takes each decision's :class:`Ahead` and the body's world pose, and
+    gives the body height offset (m, + up) and the swing height (m, or None for the
+    gait's own) to command.
+    """
+
+    params: HeightParams
+    kind: str = "stand"
+    bound_m: float = math.nan
+    seen_at: tuple[float, float] = (math.nan, math.nan)
+
+    def reset(self) -> None:
+        self.kind, self.bound_m, self.seen_at = "stand", math.nan, (math.nan, math.nan)
+
+    def update(self, ahead: Ahead, pose: tuple[float, float, float]) -> tuple[str, str] | None:
+        """Take one assessment; return (new posture, cause) when the posture changes.
+
+        A posture holds while what is seen fits the obstacle it was taken for (every hit
+        below the proven top when stepping, above the proven free height when crouching:
+        the same obstacle, seen from nearer), and ends ``hold_past_m`` beyond where that
+        obstacle was last seen, or at once when something else blocks the way.
+        """
+        x, y, yaw = pose
+        p = self.params
+        kind = {"low": "step", "overhang": "crouch"}.get(ahead.kind)
+        if kind is not None or self.fits(ahead):
+            ahead_m = ahead.distance_m if math.isfinite(ahead.distance_m) else 0.0
+            seen = (x + ahead_m * math.cos(yaw), y + ahead_m * math.sin(yaw))
+            if kind is not None and kind != self.kind:
+                self.kind, self.bound_m, self.seen_at = kind, ahead.bound_m, seen
+                return kind, ahead.cause
+            self.seen_at = seen
+            return None
+        if self.kind == "stand":
+            return None
+        sx, sy = self.seen_at
+        past = (x - sx) * math.cos(yaw) + (y - sy) * math.sin(yaw)
+        if ahead.kind == "blocked":
+            self.reset()
+            return "stand", ahead.cause
+        if past >= p.hold_past_m:
+            self.reset()
+            return "stand", f"{past:.2f} m past the obstacle"
+        return None
+
+    def fits(self, ahead: Ahead) -> bool:
+        """True when what is seen is the obstacle this posture was taken for."""
+        return (self.kind == "step" and ahead.z_high_m <= self.bound_m) or (
+            self.kind == "crouch" and ahead.z_low_m >= self.bound_m
+        )
+
+    def passable(self, ahead: Ahead) -> bool:
+        """True when the robot may walk on into what is ahead in this posture (after
+        :meth:`update`): nothing there, ground, or the obstacle the posture is for."""
+        return (
+            ahead.kind in ("clear", "ground")
+            or (ahead.kind in ("low", "overhang") and self.kind != "stand")
+            or self.fits(ahead)
+        )
+
+    def height_offset_m(self) -> float:
+        """The body height to command (m above the standing height; negative crouches)."""
+        if self.kind != "crouch":
+            return 0.0
+        p = self.params
+        return -min(p.max_crouch_m, max(0.0, p.robot_top_m + p.crouch_margin_m - self.bound_m))
+
+    def step_height_m(self) -> float | None:
+        """The swing height to command (m), or None for the gait's configured one."""
+        if self.kind != "step":
+            return None
+        return min(self.params.max_step_m, self.bound_m + self.params.step_margin_m)
