@@ -55,6 +55,7 @@ from hexakit.gait.command import MotionCommand
 from hexakit.iwa.goal import goal_distance
 from hexakit.iwa.interface import ModeEvent, Observation
 from hexakit.iwa.limits import GAIT_LIMITS, WALKING
+from hexakit.planar import to_body, to_body_xy
 
 FloatArray = NDArray[np.float64]
 
@@ -207,11 +208,7 @@ class DWA:
         """The remembered hit points ``(k, 2)``, m, in the body frame of ``obs``."""
         if not self.obstacles:
             return np.zeros((0, 2))
-        pts = np.concatenate(list(self.obstacles))
-        x, y, yaw = obs.pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        dx, dy = pts[:, 0] - x, pts[:, 1] - y
-        return np.column_stack([c * dx + s * dy, -s * dx + c * dy])
+        return to_body(np.concatenate(list(self.obstacles)), obs.pose)
 
     def decide(self, obs: Observation) -> MotionCommand:
         """Choose (v, ω) in the dynamic window (module docstring, steps 1-4)."""
@@ -249,10 +246,7 @@ class DWA:
         # Standing still (turning in place) is admissible unless already in contact.
         admissible = np.where(moving, admissible, now > 0.0)
 
-        gx, gy, _ = obs.goal
-        x0, y0, yaw0 = obs.pose
-        c, s = math.cos(yaw0), math.sin(yaw0)
-        bx, by = c * (gx - x0) + s * (gy - y0), -s * (gx - x0) + c * (gy - y0)  # body frame
+        bx, by = to_body_xy(obs.goal[0], obs.goal[1], obs.pose)  # the goal, body frame
         then = arcs(V, W, np.array([p.heading_time_s]))[..., 0, :]  # pose after that time
         bearing = np.arctan2(by - then[..., 1], bx - then[..., 0]) - then[..., 2]
         heading = 1.0 - np.abs(np.arctan2(np.sin(bearing), np.cos(bearing))) / math.pi
