@@ -1,21 +1,32 @@
 """All 18 joints under control: PID (:mod:`~hexakit.control.pid`) driving the servo
 model (:mod:`~hexakit.control.servo`) at a fixed servo rate, and the IAE of Eq. 11-12.
 
-The loop of one servo period (the *reference*, :meth:`JointBank.substep`)::
+One servo period of every joint (:meth:`JointBank.substep`) is the reference::
 
-    u      = PID(θ_target, θ)          torque command, N·m
-    θ, ω   = servo(θ, ω, u, τ_ext)      semi-implicit Euler, torque and speed limits
-    IAE   += |θ_target − θ| · dt        Eq. 11-12, per joint
+    u      = PID.update(θ_target, θ)            torque command, N·m      (pid.py)
+    θ, ω   = ServoModel.step(θ, ω, u, τ_ext)    semi-implicit Euler       (servo.py)
+    IAE   += |θ_target − θ| · dt                Eq. 11-12, per joint (when asked for)
 
-:meth:`JointBank.advance` runs that loop for the n servo periods of one gait tick (the
-target is held between gait ticks). When no limit is touched during those n periods,
-PID + filter + servo are a linear time-invariant system, so the n steps are one matrix
-product: x_n = Aⁿ·x_0 + (Σ Aᵏ)·B·(r, τ_ext). hexakit builds A and B by running the
-reference step itself on unit vectors, so the two paths share their equations. It
-checks every intermediate torque and speed against the limits, and a joint that would
-touch one during the tick is integrated step by step instead (the same loop written in
-plain floats, fast for a single joint). The results agree to rounding (tests hold them
-to 1e-9).
+Those two functions are the only implementation of the equations.
+:meth:`JointBank.advance` runs the n servo periods of one gait tick (the target held)
+with them, and takes a shortcut only where it is exact:
+
+* While no joint touches its torque or speed limit, PID + filter + servo are a linear
+  time-invariant system, so k periods are one matrix product:
+  x_k = Aᵏ·x_0 + (Σ_{j<k} Aʲ)·B·(r, τ_ext), with x = (θ, ω, integral, derivative,
+  previous θ). hexakit builds A and B by running the reference step itself on unit
+  vectors (:meth:`JointBank._linear_maps`), so the maps *are* the reference, without
+  its limits.
+* The map also predicts every period's torque and speed. The first period in which any
+  joint would touch a limit is run by the reference step, for all joints at once; from
+  the state after it the map predicts again. In the ``multi`` scene about 44% of the
+  gait ticks have a femur saturating, for one to three periods at the start of the tick.
+
+So each period is run either by the reference or by a map that equals it to rounding
+(the tests hold the two to 1e-9). The bank works on any joint shape ``(..., 3)``:
+``(6, 3)`` for one robot, ``(N, 6, 3)`` for N robots stepped together, with the same
+code for every N. The maps need gains per joint type (``(3,)`` or a scalar); other
+gains (per joint, a tuning population) run the reference for every period.
 """
 
 from __future__ import annotations
@@ -33,21 +44,25 @@ from hexakit.errors import InputError
 
 FloatArray = NDArray[np.float64]
 
-_STATE = ("theta", "omega", "integral", "derivative", "previous")
+#: The bank's state and inputs, in the order of the first axis of its arrays: the five
+#: state components (rad, rad/s, rad·s, rad/s, rad) and the two inputs held over a gait
+#: tick (target, rad; external torque, N·m).
+COMPONENTS = ("theta", "omega", "integral", "derivative", "previous", "target", "external")
 
 
 class AdvanceResult(NamedTuple):
     """The joints after one gait tick of servo periods."""
 
     theta: FloatArray
-    """Joint angles, rad."""
+    """Joint angles, rad (the bank's own array: it is not changed later)."""
     omega: FloatArray
     """Joint speeds, rad/s."""
-    iae: FloatArray
-    """∫|e| dt over this tick, rad·s, per joint (Eq. 11)."""
+    iae: FloatArray | None
+    """∫|e| dt over this tick, rad·s, per joint (Eq. 11); None unless the bank was made
+    with ``track_iae=True``."""
     exact: bool
-    """True when the matrix path was used (joints that saturate still go step by step),
-    False when the whole bank went through the numpy loop (populations, per-joint gains)."""
+    """True when the linear maps were used (with reference periods where a limit is
+    touched), False when every period ran the reference (per-joint or population gains)."""
 
 
 def integral_absolute_error(target: ArrayLike, actual: ArrayLike, dt: float) -> FloatArray:
@@ -80,6 +95,18 @@ def integral_absolute_error(target: ArrayLike, actual: ArrayLike, dt: float) -> 
     return np.asarray(np.sum(np.abs(t - a), axis=0) * dt)
 
 
+class _Maps(NamedTuple):
+    """The linear maps of ``m`` servo periods, per joint type, from z = (x_0, r, τ_ext)."""
+
+    predict: FloatArray
+    """(3, 2m + 5 [+ m], 7): rows u_0…u_{m-1}, ω_1…ω_m (before any clipping), x_m
+    (5 rows), and with the IAE θ_0…θ_{m-1}."""
+    state: FloatArray
+    """(m, 3, 5, 7): x_k for k = 0…m-1."""
+    limits: FloatArray
+    """(2m, 1): |row| above this touches a limit (torque rows, then speed rows)."""
+
+
 class JointBank:
     """PID + servo for every joint, integrated at ``servo_dt``.
 
@@ -90,7 +117,19 @@ class JointBank:
     servo_dt : float, s
         The servo period (default 1 ms: a 1 kHz loop).
     shape : tuple of int
-        Joint array shape, ``(6, 3)`` for the robot; leading axes for a population.
+        Joint array shape: ``(6, 3)`` for the robot, ``(N, 6, 3)`` for N robots; gains
+        with leading axes (a tuning population) broadcast against it.
+    track_iae : bool, default False
+        Keep the IAE (Eq. 11) of every joint in :attr:`iae` (the tuner's cost). The
+        simulation does not read it and leaves it off.
+
+    Attributes
+    ----------
+    theta, omega : ndarray of ``shape``, rad and rad/s
+        The joints now. :meth:`advance` replaces these arrays; it never writes into them.
+    pid : PID
+        The controllers; ``pid.integral``, ``pid.derivative``, ``pid.previous`` are their
+        state.
 
     Examples
     --------
@@ -100,6 +139,9 @@ class JointBank:
     >>> result = bank.advance(np.full((6, 3), 0.05), n=10)   # one 100 Hz gait tick
     >>> result.theta.shape, bool(result.exact)
     ((6, 3), True)
+    >>> robots = JointBank(shape=(8, 6, 3))                  # eight robots together
+    >>> robots.advance(np.full((8, 6, 3), 0.05), n=10).theta.shape
+    (8, 6, 3)
     """
 
     def __init__(
@@ -108,6 +150,8 @@ class JointBank:
         servo: ServoModel | None = None,
         servo_dt: float = 0.001,
         shape: tuple[int, ...] = (6, 3),
+        *,
+        track_iae: bool = False,
     ) -> None:
         if not (math.isfinite(servo_dt) and servo_dt > 0):
             raise InputError(
@@ -117,175 +161,241 @@ class JointBank:
         self.servo = servo if servo is not None else ServoModel()
         self.servo_dt = float(servo_dt)
         self.pid = PID(self.gains, self.servo.torque_limit_nm, shape)
-        self.shape = self.pid.shape
-        self._linear: dict[int, FloatArray] = {}
-        self._scalar_gains: list[list[list[float]]] | None = None
+        self.shape: tuple[int, ...] = tuple(self.pid.shape)
+        self.track_iae = bool(track_iae)
+        self._maps: dict[tuple[int, bool], _Maps] = {}
+        self._type_gains = self._per_type_gains()
         self.reset(np.zeros(self.shape))
 
+    # -------------------------------------------------------------- state
+    @property
+    def theta(self) -> FloatArray:
+        """Joint angles, rad."""
+        theta: FloatArray = self._z[0]
+        return theta
+
+    @property
+    def omega(self) -> FloatArray:
+        """Joint speeds, rad/s."""
+        omega: FloatArray = self._z[1]
+        return omega
+
+    @property
+    def iae(self) -> FloatArray:
+        """∫|θ_target − θ| dt of every joint since :meth:`reset`, rad·s (Eq. 11)."""
+        if self._iae is None:
+            raise InputError("JointBank.iae: make the bank with track_iae=True to keep the IAE")
+        return self._iae
+
     def reset(self, theta: ArrayLike, omega: ArrayLike = 0.0) -> None:
-        """Put every joint at ``theta`` (rad) moving at ``omega`` (rad/s); zero the IAE."""
-        self.theta = np.broadcast_to(np.asarray(theta, dtype=np.float64), self.shape).copy()
-        self.omega = np.broadcast_to(np.asarray(omega, dtype=np.float64), self.shape).copy()
-        self.pid.reset(self.theta)
-        self.iae = np.zeros(self.shape)
+        """Put every joint at ``theta`` (rad) moving at ``omega`` (rad/s); zero the IAE.
+
+        Raises
+        ------
+        InputError
+            ``theta`` or ``omega`` does not broadcast to the bank's shape.
+        """
+        z = np.zeros((7, *self.shape))
+        z[0] = self._joint_array(theta, "theta", "reset")
+        z[1] = self._joint_array(omega, "omega", "reset")
+        z[4] = z[0]
+        self._set_state(z)
+        self._iae = np.zeros(self.shape) if self.track_iae else None
+
+    def _set_state(self, z: FloatArray) -> None:
+        """Adopt ``z`` (7, *shape) as the state; the PID's arrays become views of it."""
+        self._z = z
+        self.pid.integral, self.pid.derivative, self.pid.previous = z[2], z[3], z[4]
+
+    def _joint_array(self, value: ArrayLike, name: str, where: str) -> FloatArray:
+        """``value`` as a float array broadcast to the bank's shape (a view when it can)."""
+        if isinstance(value, np.ndarray) and value.shape == self.shape:
+            if value.dtype == np.float64:
+                return value
+            return value.astype(np.float64)
+        try:
+            return np.broadcast_to(np.asarray(value, dtype=np.float64), self.shape)
+        except (TypeError, ValueError) as exc:
+            got = np.shape(value) if not isinstance(value, str) else value
+            raise InputError(
+                f"JointBank.{where}: {name} must be numbers broadcasting to the joints' "
+                f"shape {self.shape}, got {got!r}"
+            ) from exc
 
     # --------------------------------------------------------- the reference
-    def substep(self, target: FloatArray, external_torque: FloatArray | float = 0.0) -> FloatArray:
-        """One servo period; returns the applied motor torque, N·m."""
-        error = np.abs(target - self.theta)
-        u = self.pid.update(target, self.theta, self.servo_dt)
-        self.theta, self.omega, tau = self.servo.step(
-            self.theta, self.omega, u, external_torque, self.servo_dt
-        )
-        self.iae = self.iae + error * self.servo_dt
+    def _step(self, z: FloatArray, periods: int = 1) -> tuple[FloatArray, FloatArray]:
+        """``periods`` reference servo periods from the state and inputs ``z`` (7, *shape).
+
+        Returns the next ``z`` (a new array, the same inputs) and the last applied
+        torque, N·m. Adds each period's error to the IAE when the bank keeps it.
+        """
+        pid, servo, dt = self.pid, self.servo, self.servo_dt
+        r, ext = z[5], z[6]
+        theta, omega = z[0], z[1]
+        pid.integral, pid.derivative, pid.previous = z[2], z[3], z[4]
+        for _ in range(periods):
+            if self._iae is not None:
+                self._iae = self._iae + np.abs(r - theta) * dt
+            u = pid.update(r, theta, dt)
+            theta, omega, tau = servo.step(theta, omega, u, ext, dt)
+        nxt = np.empty_like(z)
+        nxt[0] = theta
+        nxt[1] = omega
+        nxt[2] = pid.integral
+        nxt[3] = pid.derivative
+        nxt[4] = pid.previous
+        nxt[5:] = z[5:]
+        return nxt, tau
+
+    def _inputs(self, target: ArrayLike, external_torque: ArrayLike, where: str) -> FloatArray:
+        """This state with the inputs: a new (7, *shape) array."""
+        z = np.empty((7, *self.shape))
+        z[:5] = self._z[:5]
+        z[5] = self._joint_array(target, "target", where)
+        z[6] = self._joint_array(external_torque, "external_torque", where)
+        return z
+
+    def substep(self, target: ArrayLike, external_torque: ArrayLike = 0.0) -> FloatArray:
+        """One servo period of the reference; returns the applied motor torque, N·m.
+
+        Parameters
+        ----------
+        target : array_like broadcasting to the bank's shape, rad
+        external_torque : array_like broadcasting to the bank's shape, N·m
+        """
+        z = self._inputs(target, external_torque, "substep")
+        nxt, tau = self._step(z)
+        self._set_state(nxt)
         return tau
 
     def advance(self, target: ArrayLike, n: int, external_torque: ArrayLike = 0.0) -> AdvanceResult:
-        """Hold ``target`` (rad) for ``n`` servo periods; the gait tick of the control loop."""
-        r = np.asarray(target, dtype=np.float64)
-        if r.shape != self.shape:
-            r = np.broadcast_to(r, self.shape)
-        ext = np.asarray(external_torque, dtype=np.float64)
-        if ext.shape != self.shape:
-            ext = np.broadcast_to(ext, self.shape)
-        iae0 = self.iae.copy()
-        if self._try_linear(r, ext, n):
-            return AdvanceResult(self.theta.copy(), self.omega.copy(), self.iae - iae0, True)
-        for _ in range(n):
-            self.substep(r, ext)
-        return AdvanceResult(self.theta.copy(), self.omega.copy(), self.iae - iae0, False)
+        """Hold ``target`` for ``n`` servo periods: the gait tick of the control loop.
 
-    # ------------------------------------------------ the exact linear path
-    def _linear_maps(self, n: int) -> FloatArray:
-        """W (3, 6·(n+1), 7): rows 6k..6k+4 give x_k, row 6k+5 gives u_k, from (x_0, r, τ_ext).
+        Parameters
+        ----------
+        target : array_like broadcasting to the bank's shape, rad
+        n : int
+            Servo periods (> 0), e.g. 10 for a 100 Hz gait tick at a 1 kHz servo rate.
+        external_torque : array_like broadcasting to the bank's shape, N·m
 
-        x_k = Aᵏ·x_0 + (Σ_{j<k} Aʲ)·B·inp and u_k = Cu·x_k + Du·inp, per joint type, with
-        x = (θ, ω, integral, derivative, previous θ) and inp = (r, τ_ext).
+        Returns
+        -------
+        AdvanceResult
+            The joints after the n periods (arrays the bank will not change).
         """
-        if n in self._linear:
-            return self._linear[n]
-        try:
-            kp, ki, kd, _ = np.broadcast_arrays(*self.gains.arrays(), np.zeros(3))
-        except ValueError:
-            raise ValueError("the linear path needs gains per joint type, (3,)") from None
-        if kp.shape != (3,):
-            raise ValueError("the linear path needs gains per joint type, (3,)")
-        gains = dataclasses.replace(
+        if not (isinstance(n, int | np.integer) and n > 0):
+            raise InputError(f"JointBank.advance: n must be a positive whole number, got {n!r}")
+        n = int(n)
+        z = self._inputs(target, external_torque, "advance")
+        iae0 = self._iae
+        mapped = self._type_gains is not None
+        z = self._advance_mapped(z, n) if mapped else self._step(z, n)[0]
+        self._set_state(z)
+        iae = None if self._iae is None or iae0 is None else self._iae - iae0
+        return AdvanceResult(z[0], z[1], iae, mapped)
+
+    # ------------------------------------------------ the exact linear maps
+    def _per_type_gains(self) -> PIDGains | None:
+        """The gains as one (kp, ki, kd) per joint type, or None when they are not so."""
+        if not self.shape or self.shape[-1] != 3:
+            return None
+        kp, ki, kd = self.gains.arrays()
+        if any(g.ndim > 1 or g.size not in (1, 3) for g in (kp, ki, kd)):
+            return None
+        kp, ki, kd = (np.broadcast_to(g, (3,)) for g in (kp, ki, kd))
+        return dataclasses.replace(
             self.gains, kp=tuple(kp.tolist()), ki=tuple(ki.tolist()), kd=tuple(kd.tolist())
         )
-        # Run the reference step, without limits, on the 5 state and 2 input unit vectors.
+
+    def _linear_maps(self, m: int) -> _Maps:
+        """The maps of ``m`` periods (see :class:`_Maps`), built from the reference step.
+
+        x_k = Gᵏ·z on the augmented vector z = (x, r, τ_ext) (inputs held), u_k = Cu·Gᵏ·z,
+        per joint type; G and Cu come from running :meth:`PID.update` and
+        :meth:`ServoModel.step` without limits on the 7 unit vectors.
+        """
+        key = (m, self._iae is not None)
+        if key in self._maps:
+            return self._maps[key]
+        assert self._type_gains is not None  # only called with per-type gains
         unlimited = dataclasses.replace(
             self.servo, torque_limit_nm=math.inf, speed_limit_radps=math.inf
         )
-        probe = JointBank(gains, unlimited, self.servo_dt, shape=(7, 3))
-        basis = np.eye(7)[:, :, None] * np.ones(3)  # (7 cases, 7 components, 3 types)
-        probe.theta, probe.omega = basis[:, 0].copy(), basis[:, 1].copy()
-        probe.pid.integral, probe.pid.derivative = basis[:, 2].copy(), basis[:, 3].copy()
-        probe.pid.previous = basis[:, 4].copy()
-        u = probe.pid.update(basis[:, 5], probe.theta, self.servo_dt)
-        theta, omega, _ = unlimited.step(probe.theta, probe.omega, u, basis[:, 6], self.servo_dt)
-        nxt = np.stack([theta, omega, probe.pid.integral, probe.pid.derivative, probe.pid.previous])
-        # One step on the augmented vector z = (x, inp): z' = G·z, inputs held.
-        G = np.zeros((3, 7, 7))
-        G[:, :5, :] = np.moveaxis(nxt, -1, 0)  # (types, 5 components, 7 cases)
+        probe = JointBank(self._type_gains, unlimited, self.servo_dt, shape=(7, 3))
+        basis = np.eye(7)[:, :, None] * np.ones(3)  # (7 components, 7 cases, 3 types)
+        nxt, u = probe._step(basis)  # without limits, the applied torque is the PID's u
+        G = np.zeros((3, 7, 7))  # z' = G·z per type
+        G[:, :5, :] = np.moveaxis(nxt[:5], -1, 0)  # (types, 5 components, 7 cases)
         G[:, 5, 5] = G[:, 6, 6] = 1.0
         u_row = u.T[:, None, :]  # (types, 1, 7): u as a function of z
-        blocks, Gk = [], np.broadcast_to(np.eye(7), (3, 7, 7)).copy()
-        for _ in range(n + 1):
-            blocks.append(Gk[:, :5])
-            blocks.append(u_row @ Gk)
-            Gk = G @ Gk
-        W = np.concatenate(blocks, axis=1)
-        self._linear[n] = W
-        return W
-
-    def _try_linear(self, r: FloatArray, ext: FloatArray, n: int) -> bool:
-        if self.shape != (6, 3):
-            return False
-        try:
-            W = self._linear_maps(n)
-        except ValueError:
-            return False
-        z = np.stack(
-            [
-                self.theta,
-                self.omega,
-                self.pid.integral,
-                self.pid.derivative,
-                self.pid.previous,
-                r,
-                ext,
-            ]
-        ).transpose(2, 0, 1)  # (3 types, 7, 6 legs)
-        Y = (W @ z).reshape(3, n + 1, 6, 6)  # [type, k, (θ ω I d prev u), leg]
-        # Period k touches a limit if its torque u_k or the speed it reaches does.
-        touch = (np.abs(Y[:, :n, 5]) > self.servo.torque_limit_nm) | (
-            np.abs(Y[:, 1:, 1]) > self.servo.speed_limit_radps
-        )  # (3, n, 6)
-        errors = np.abs(r.T[:, None, :] - Y[:, :n, 0]) * self.servo_dt  # (3, n, 6)
-        iae = errors.sum(axis=1)  # (3, 6)
-        final = Y[:, n, :5].copy()  # (3, 5, 6)
-        # A joint that touches a limit is exact up to its first such period k; from there
-        # the reference loop runs for it alone, for the n - k periods left.
-        for j, i in zip(*np.nonzero(touch.any(axis=1)), strict=True):
-            k = int(np.argmax(touch[j, :, i]))
-            state, rest = self._loop_one(
-                i, j, float(r[i, j]), float(ext[i, j]), n - k, start=Y[j, k, :5, i].tolist()
-            )
-            final[j, :, i] = state
-            iae[j, i] = float(errors[j, :k, i].sum()) + rest
-        self.iae = self.iae + iae.T
-        # ``final`` is this tick's own array: its (6, 3) views need no copies.
-        self.theta, self.omega, self.pid.integral, self.pid.derivative, self.pid.previous = (
-            final.transpose(1, 2, 0)
+        powers = [np.broadcast_to(np.eye(7), (3, 7, 7)).copy()]
+        for _ in range(m):
+            powers.append(G @ powers[-1])
+        rows = [u_row @ powers[k] for k in range(m)]  # u_0 … u_{m-1}
+        rows += [powers[k][:, 1:2] for k in range(1, m + 1)]  # ω_1 … ω_m
+        rows.append(powers[m][:, :5])  # x_m
+        if self._iae is not None:
+            rows += [powers[k][:, 0:1] for k in range(m)]  # θ_0 … θ_{m-1}
+        limits = np.repeat([self.servo.torque_limit_nm, self.servo.speed_limit_radps], m)
+        maps = _Maps(
+            np.concatenate(rows, axis=1),
+            np.stack([p[:, :5] for p in powers[:m]]),
+            limits[:, None],
         )
-        return True
+        self._maps[key] = maps
+        return maps
 
-    def _loop_one(
-        self,
-        leg: int,
-        joint: int,
-        r: float,
-        ext: float,
-        n: int,
-        start: list[float] | None = None,
-    ) -> tuple[list[float], float]:
-        """The reference loop for one joint, in plain floats: the same operations, in the
-        same order, as :meth:`PID.update` followed by :meth:`ServoModel.step`.
+    def _advance_mapped(self, z: FloatArray, n: int) -> FloatArray:
+        """n periods: the linear maps where no joint touches a limit, the reference for
+        every period where one might.
 
-        ``start`` is the joint's (θ, ω, integral, derivative, previous θ) to begin from;
-        by default its present state."""
-        if self._scalar_gains is None:
-            self._scalar_gains = [np.broadcast_to(g, (6, 3)).tolist() for g in self.gains.arrays()]
-        kp, ki, kd = (g[leg][joint] for g in self._scalar_gains)
-        dt, lim = self.servo_dt, self.servo.torque_limit_nm
-        a = dt / (self.gains.derivative_filter_s + dt)
-        b, inertia, w_max = (
-            self.servo.damping_nms,
-            self.servo.inertia_kgm2,
-            self.servo.speed_limit_radps,
-        )
-        if start is None:
-            start = [
-                float(self.theta[leg, joint]),
-                float(self.omega[leg, joint]),
-                float(self.pid.integral[leg, joint]),
-                float(self.pid.derivative[leg, joint]),
-                float(self.pid.previous[leg, joint]),
-            ]
-        theta, omega, integral, deriv, prev = start
-        iae = 0.0
-        for _ in range(n):
-            error = r - theta
-            iae += abs(error) * dt
-            deriv = deriv + a * ((theta - prev) / dt - deriv)
-            prev = theta
-            trial = integral + error * dt
-            u = kp * error + ki * trial - kd * deriv
-            if not (abs(u) > lim and error * u > 0):  # anti-windup: hold while saturating
-                integral = trial
-            u = min(max(kp * error + ki * integral - kd * deriv, -lim), lim)
-            accel = (u - b * omega + ext) / inertia
-            omega = min(max(omega + accel * dt, -w_max), w_max)
-            theta = theta + omega * dt
-        return [theta, omega, integral, deriv, prev], iae
+        A period runs by the maps only when a prediction made from the actual state at
+        the start of that linear stretch shows no joint touching a limit in it; every
+        other period runs the reference step. After the first touching period the
+        reference keeps going through the periods that prediction marked as touching,
+        then the maps predict again from the state reached.
+        """
+        shape, dt = self.shape, self.servo_dt
+        flat = (7, -1, 3)
+        k = 0
+        while True:
+            m = n - k
+            maps = self._linear_maps(m)
+            zt = z.reshape(flat).transpose(2, 0, 1)  # (3 types, 7, M) view
+            Y = maps.predict @ zt  # (3, rows, M)
+            size = np.abs(Y[:, : 2 * m])  # |u_j| for j < m, then |ω_j| for 0 < j <= m
+            quiet = size[:, :m].max() <= self.servo.torque_limit_nm
+            if quiet and size[:, m:].max() <= self.servo.speed_limit_radps:
+                if self._iae is not None:
+                    self._iae = self._iae + self._iae_of(Y[:, 2 * m + 5 :], zt[:, 5:6], dt, shape)
+                out = np.empty_like(z)
+                out.reshape(flat)[:5] = Y[:, 2 * m : 2 * m + 5].transpose(1, 2, 0)
+                out[5:] = z[5:]
+                return out
+            over = size.max(axis=(0, 2)) > maps.limits[:, 0]
+            touched = over[:m] | over[m:]  # (m,): period j touches a limit
+            j = int(np.argmax(touched))  # the first period that touches
+            if j > 0:  # the maps up to period j, exact: no limit before it
+                if self._iae is not None:
+                    theta_k = Y[:, 2 * m + 5 : 2 * m + 5 + j]
+                    self._iae = self._iae + self._iae_of(theta_k, zt[:, 5:6], dt, shape)
+                zj = np.empty_like(z)
+                zj.reshape(flat)[:5] = (maps.state[j] @ zt).transpose(1, 2, 0)
+                zj[5:] = z[5:]
+                z = zj
+            # The reference from period j through the touching run the prediction shows.
+            run = j + 1
+            while run < m and touched[run]:
+                run += 1
+            z = self._step(z, run - j)[0]
+            k += run
+            if k == n:
+                return z
+
+    @staticmethod
+    def _iae_of(
+        theta_k: FloatArray, r: FloatArray, dt: float, shape: tuple[int, ...]
+    ) -> FloatArray:
+        """Σ_k |r − θ_k|·dt over the periods of ``theta_k`` (3, k, M), back to ``shape``."""
+        e = (np.abs(r - theta_k) * dt).sum(axis=1)  # (3, M)
+        return np.asarray(e.T.reshape(shape))

@@ -114,8 +114,11 @@ class PID:
             )
         self.gains = gains
         self.output_limit = float(output_limit)
-        self.kp, self.ki, self.kd = gains.arrays()
-        self.shape = np.broadcast_shapes(shape, self.kp.shape, self.ki.shape, self.kd.shape)
+        kp, ki, kd = gains.arrays()
+        self.shape = np.broadcast_shapes(shape, kp.shape, ki.shape, kd.shape)
+        # Gains at the joints' full shape: an array-array product is faster than a
+        # broadcast one on small arrays, and gives the same numbers.
+        self.kp, self.ki, self.kd = (np.broadcast_to(g, self.shape).copy() for g in (kp, ki, kd))
         self.reset(np.zeros(self.shape))
 
     def reset(self, measurement: ArrayLike) -> None:
@@ -127,16 +130,26 @@ class PID:
         ).copy()
 
     def update(self, setpoint: FloatArray, measurement: FloatArray, dt: float) -> FloatArray:
-        """One controller step at period ``dt`` seconds; returns the torque command, N·m."""
+        """One controller step at period ``dt`` seconds; returns the torque command, N·m.
+
+        ``setpoint`` and ``measurement`` are float arrays (rad) of the controller's shape
+        (or broadcasting to it). This is the one implementation of the PID equations:
+        :class:`~hexakit.control.joints.JointBank` runs it, and builds its exact
+        multi-period maps from it. It checks nothing (it runs inside the servo loop);
+        the callers check their inputs once.
+        """
         error = setpoint - measurement
         a = dt / (self.gains.derivative_filter_s + dt)
         raw_rate = (measurement - self.previous) / dt
         self.derivative = self.derivative + a * (raw_rate - self.derivative)
         self.previous = measurement
         trial = self.integral + error * dt
-        u = self.kp * error + self.ki * trial - self.kd * self.derivative
+        kp_e, kd_d = self.kp * error, self.kd * self.derivative
+        u = kp_e + self.ki * trial - kd_d
         # Anti-windup: do not integrate while saturated in the direction of the error.
         winding = (np.abs(u) > self.output_limit) & (error * u > 0)
         self.integral = np.where(winding, self.integral, trial)
-        u = self.kp * error + self.ki * self.integral - self.kd * self.derivative
-        return np.asarray(np.clip(u, -self.output_limit, self.output_limit))
+        u = kp_e + self.ki * self.integral - kd_d
+        # np.minimum(np.maximum(...)) is np.clip, without np.clip's per-call overhead.
+        out: FloatArray = np.minimum(np.maximum(u, -self.output_limit), self.output_limit)
+        return out

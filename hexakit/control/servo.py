@@ -95,10 +95,17 @@ class ServoModel:
         Returns
         -------
         theta, omega, applied_torque : ndarrays
+            rad, rad/s and N·m after the step.
+
+        This is the one implementation of the servo equations:
+        :class:`~hexakit.control.joints.JointBank` runs it, and builds its exact
+        multi-period maps from it. It checks nothing (it runs inside the servo loop).
         """
-        tau = np.clip(torque, -self.torque_limit_nm, self.torque_limit_nm)
+        # np.minimum(np.maximum(...)) is np.clip without its per-call overhead.
+        tau_max, w_max = self.torque_limit_nm, self.speed_limit_radps
+        tau = np.minimum(np.maximum(torque, -tau_max), tau_max)
         accel = (tau - self.damping_nms * omega + external_torque) / self.inertia_kgm2
-        omega = np.clip(omega + accel * dt, -self.speed_limit_radps, self.speed_limit_radps)
+        omega = np.minimum(np.maximum(omega + accel * dt, -w_max), w_max)
         return theta + omega * dt, omega, tau
 
 

@@ -266,7 +266,7 @@ def _simulate(
 
     The joints start at the first target, at rest. Returns ``(*lead, *J)``.
     """
-    bank = JointBank(gains, servo, servo_dt, shape=targets.shape[1:])
+    bank = JointBank(gains, servo, servo_dt, shape=targets.shape[1:], track_iae=True)
     bank.reset(targets[0])
     for t, target in enumerate(targets):
         ext = 0.0 if external_torque is None else external_torque[t]

@@ -44,7 +44,7 @@ def test_servo_defaults_are_the_ax12a() -> None:
 
 
 def _run_both(targets: np.ndarray, ext: np.ndarray | None, gains: PIDGains) -> tuple:
-    fast, slow = JointBank(gains), JointBank(gains)
+    fast, slow = JointBank(gains, track_iae=True), JointBank(gains, track_iae=True)
     fast.reset(targets[0])
     slow.reset(targets[0])
     exact = 0
