@@ -26,10 +26,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexakit._validate import as_float_array
-from hexakit.errors import JointLimitError, UnreachableError
+from hexakit.errors import InputError, JointLimitError, UnreachableError
 from hexakit.geometry import JOINT_NAMES, LEG_NAMES, LEG_PLACES, HexapodGeometry, LegGeometry
 from hexakit.kinematics.dh import dh_frames
-from hexakit.kinematics.leg import _leg_ik, leg_fk, leg_points, reachable, within_limits
+from hexakit.kinematics.leg import (
+    REACH_TOLERANCE,
+    Links,
+    _ik_angles,
+    _leg_fk,
+    _leg_ik_reach,
+    _reach_terms,
+    _solvable,
+    _unreachable_message,
+    leg_points,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -202,12 +212,19 @@ def neutral_feet(geometry: HexapodGeometry) -> FloatArray:
     return feet
 
 
-def robot_leg_fk(q: ArrayLike, geometry: HexapodGeometry) -> FloatArray:
-    """Feet ``(..., 6, 3)`` in each leg's own frame from joint angles ``(..., 6, 3)``."""
-    qa = as_float_array(q, "q", "robot_fk", (6, 3))
+def _links(geometry: HexapodGeometry) -> tuple[Links, Links, Links]:
+    """(Lc, Lf, Lt) of the six legs: floats when the legs are alike, else ``(6,)`` arrays."""
     if geometry.uniform_legs:
-        return leg_fk(qa, geometry.legs[0])
-    return np.stack([leg_fk(qa[..., i, :], leg) for i, leg in enumerate(geometry.legs)], axis=-2)
+        leg = geometry.legs[0]
+        return leg.coxa, leg.femur, leg.tibia
+    lengths = geometry.link_lengths
+    return lengths[:, 0], lengths[:, 1], lengths[:, 2]
+
+
+def robot_leg_fk(q: ArrayLike, geometry: HexapodGeometry) -> FloatArray:
+    """Feet ``(..., 6, 3)`` in each leg's own frame (metres) from joint angles ``(..., 6, 3)``
+    (radians): :func:`~hexakit.kinematics.leg.leg_fk` of the six legs in one call."""
+    return _leg_fk(as_float_array(q, "q", "robot_fk", (6, 3)), *_links(geometry))
 
 
 def robot_fk(q: ArrayLike, geometry: HexapodGeometry, pose: ArrayLike | None = None) -> FloatArray:
@@ -226,13 +243,29 @@ def robot_fk(q: ArrayLike, geometry: HexapodGeometry, pose: ArrayLike | None = N
     -------
     (..., 6, 3) ndarray, metres
         Feet in the world frame (or the body frame when ``pose`` is None).
+
+    Raises
+    ------
+    InputError
+        ``q`` is not ``(..., 6, 3)`` or holds NaN/infinity.
+
+    Notes
+    -----
+    :func:`~hexakit.kinematics.leg.leg_fk` of each leg, then :func:`leg_to_body`; the
+    input is checked once. One call serves one robot ``(6, 3)`` or N robots
+    ``(N, 6, 3)`` alike, and the N results equal N single calls exactly.
     """
     p_leg = robot_leg_fk(q, geometry)
     mounts, c, s = _mount_terms(geometry)  # leg → body, as in leg_to_body
     feet_body = np.empty_like(p_leg)
-    feet_body[..., 0] = c * p_leg[..., 0] - s * p_leg[..., 1] + mounts[:, 0]
-    feet_body[..., 1] = s * p_leg[..., 0] + c * p_leg[..., 1] + mounts[:, 1]
-    feet_body[..., 2] = p_leg[..., 2] + mounts[:, 2]
+    x, y = feet_body[..., 0], feet_body[..., 1]
+    np.multiply(c, p_leg[..., 0], out=x)
+    x -= s * p_leg[..., 1]
+    x += mounts[:, 0]
+    np.multiply(s, p_leg[..., 0], out=y)
+    y += c * p_leg[..., 1]
+    y += mounts[:, 1]
+    np.add(p_leg[..., 2], mounts[:, 2], out=feet_body[..., 2])
     return feet_body if pose is None else body_to_world(feet_body, pose)
 
 
@@ -320,42 +353,139 @@ def robot_ik(
     ...
     hexakit.errors.UnreachableError: robot_ik: leg f1 (right front): foot target ...
     """
-    fa = as_float_array(feet, "feet", "robot_ik", (6, 3))
-    if pose is None:
-        feet_body = fa
-    else:
-        feet_body = _world_to_body(fa, as_float_array(pose, "pose", "robot_ik", (6,)))
-    p_leg = _body_to_leg(feet_body, geometry)
-    try:
-        if geometry.uniform_legs:
-            return _leg_ik(p_leg, geometry.legs[0], check_limits)
-        return np.stack(
-            [_leg_ik(p_leg[..., i, :], leg, check_limits) for i, leg in enumerate(geometry.legs)],
-            axis=-2,
+    p_leg = _feet_in_legs(feet, geometry, pose, "robot_ik")
+    lc, lf, lt = _links(geometry)
+    h, L_sq, cos_phi = _reach_terms(p_leg, lc, lf, lt)
+    if p_leg.size:
+        worst = float(np.abs(cos_phi).max())
+        if not worst <= 1.0 + REACH_TOLERANCE or float(L_sq.min()) <= 0.0:
+            idx = _first_false(_solvable(L_sq, cos_phi))
+            message = _unreachable_message(p_leg[idx], (), geometry.legs[idx[-1]])
+            detail = message.split(" is out of reach", 1)[-1]
+            point = ", ".join(f"{v:.4f}" for v in p_leg[idx])
+            raise UnreachableError(
+                f"robot_ik: leg {_leg_label(idx)}: foot target ({point}) m in the leg frame "
+                f"is out of reach{detail}"
+            )
+    q = _ik_angles(p_leg, h, L_sq, cos_phi, lf, lt)
+    if check_limits:
+        ok = _within_limits(q, geometry, 0.0)
+        if not ok.all():
+            idx = _first_false(ok)
+            j, leg = _first_past_limit(q[idx], geometry.legs[idx[-1]]), idx[-1]
+            lo, hi = np.degrees(geometry.legs[leg].limits[j])
+            raise JointLimitError(
+                f"robot_ik: leg {_leg_label(idx)} needs the {JOINT_NAMES[j]} at "
+                f"{np.degrees(q[idx][j]):.2f} deg, past its limits [{lo:.1f}, {hi:.1f}] deg"
+            )
+    return q
+
+
+def robot_ik_reach(
+    feet: ArrayLike,
+    geometry: HexapodGeometry,
+    pose: ArrayLike | None = None,
+    *,
+    reach_margin_m: ArrayLike = 0.0,
+    check_limits: bool = False,
+    limit_margin_rad: float = 0.0,
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Inverse kinematics of all 18 joints that reports each leg's reach instead of raising.
+
+    The same solution as :func:`robot_ik` (the same equations, Eq. 4-10, knee up),
+    with a mask of the legs that can take it: for a gait that checks its foot targets
+    and for a planner that asks "can the robot stand there?".
+
+    Parameters
+    ----------
+    feet : (..., 6, 3) array_like, metres
+        Foot targets in the world frame when ``pose`` is given, else in the body frame.
+    geometry : HexapodGeometry
+    pose : (..., 6) array_like, optional
+        Body pose in the world: (x, y, z [m], roll, pitch, yaw [rad]).
+    reach_margin_m : float or (6,) array_like, metres, default 0
+        Keep this far inside each leg's reach: reachable needs
+        |Lf − Lt| + margin ≤ L ≤ Lf + Lt − margin (L of Eq. 9). 0 is :func:`robot_ik`'s
+        own test.
+    check_limits : bool, default False
+        Also require every joint of the leg within its limits, narrowed by
+        ``limit_margin_rad`` (radians) at both ends.
+    limit_margin_rad : float, radians, default 0
+
+    Returns
+    -------
+    q : (..., 6, 3) ndarray, radians
+        The knee-up angles (coxa, femur, tibia) of every leg whose foot target is within
+        its reach (also those past the margins or limits); NaN where the target is
+        beyond the reach, where no angles exist.
+    reachable : (..., 6) bool ndarray
+        True where the leg can take its target: within the reach (and the margins, and
+        with ``check_limits`` the limits). Where True, ``robot_fk(q)`` puts the foot on
+        the target (to rounding); with no margins and no limits, False exactly where
+        :func:`robot_ik` would raise :class:`~hexakit.errors.UnreachableError`.
+
+    Raises
+    ------
+    InputError
+        ``feet`` (or ``pose``) of the wrong shape or not finite, or a negative margin.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hexakit.geometry import phantomx
+    >>> robot = phantomx()
+    >>> feet = neutral_feet(robot)
+    >>> feet[0, 0] += 0.3                       # f1's target 30 cm farther forward
+    >>> q, ok = robot_ik_reach(feet, robot)
+    >>> ok
+    array([False,  True,  True,  True,  True,  True])
+    >>> bool(np.isnan(q[0]).all()), np.degrees(q[1]).round(1)
+    (True, array([   0. ,   25.1, -113.7]))
+    """
+    p_leg = _feet_in_legs(feet, geometry, pose, "robot_ik_reach")
+    margin = np.asarray(reach_margin_m, dtype=np.float64)
+    if margin.shape not in ((), (6,)) or not np.all(np.isfinite(margin)) or np.any(margin < 0):
+        raise InputError(
+            "robot_ik_reach: reach_margin_m must be a non-negative length in metres, one "
+            f"or one per leg (6,), got {reach_margin_m!r}"
         )
-    except JointLimitError:
-        q = robot_ik(feet_body, geometry)
-        ok = np.stack(
-            [within_limits(q[..., i, :], leg) for i, leg in enumerate(geometry.legs)], axis=-1
+    if not (math.isfinite(limit_margin_rad) and limit_margin_rad >= 0):
+        raise InputError(
+            "robot_ik_reach: limit_margin_rad must be a non-negative angle in radians, "
+            f"got {limit_margin_rad!r}"
         )
-        idx = _first_false(ok)
-        j, leg = _first_past_limit(q[idx], geometry.legs[idx[-1]]), idx[-1]
-        lo, hi = np.degrees(geometry.legs[leg].limits[j])
-        raise JointLimitError(
-            f"robot_ik: leg {_leg_label(idx)} needs the {JOINT_NAMES[j]} at "
-            f"{np.degrees(q[idx][j]):.2f} deg, past its limits [{lo:.1f}, {hi:.1f}] deg"
-        ) from None
-    except UnreachableError as exc:
-        ok = np.stack(
-            [reachable(p_leg[..., i, :], leg) for i, leg in enumerate(geometry.legs)], axis=-1
-        )
-        idx = _first_false(ok)
-        detail = str(exc).split(" is out of reach", 1)[-1]
-        point = ", ".join(f"{v:.4f}" for v in p_leg[idx])
-        raise UnreachableError(
-            f"robot_ik: leg {_leg_label(idx)}: foot target ({point}) m in the leg frame "
-            f"is out of reach{detail}"
-        ) from None
+    lc, lf, lt = _links(geometry)
+    q, ok = _leg_ik_reach(p_leg, lc, lf, lt)
+    if margin.any():
+        lengths = geometry.link_lengths
+        lo = np.abs(lengths[:, 1] - lengths[:, 2]) + margin
+        hi = lengths[:, 1] + lengths[:, 2] - margin
+        h = np.hypot(p_leg[..., 0], p_leg[..., 1]) - lengths[:, 0]
+        L_sq = h * h + p_leg[..., 2] * p_leg[..., 2]
+        ok &= (L_sq >= lo * lo) & (L_sq <= hi * hi)
+    if check_limits:
+        ok &= _within_limits(q, geometry, limit_margin_rad)
+    return q, ok
+
+
+def _feet_in_legs(
+    feet: ArrayLike, geometry: HexapodGeometry, pose: ArrayLike | None, where: str
+) -> FloatArray:
+    """Validated foot targets (world frame with ``pose``, else body) in each leg's frame."""
+    fa = as_float_array(feet, "feet", where, (6, 3))
+    if pose is not None:
+        fa = _world_to_body(fa, as_float_array(pose, "pose", where, (6,)))
+    return _body_to_leg(fa, geometry)
+
+
+def _within_limits(
+    q: FloatArray, geometry: HexapodGeometry, margin_rad: float
+) -> NDArray[np.bool_]:
+    """(..., 6): every joint of the leg within its limits narrowed by ``margin_rad``
+    (NaN angles are not)."""
+    lim = np.stack([leg.limits for leg in geometry.legs])  # (6, 3, 2)
+    inside = (q >= lim[..., 0] + margin_rad) & (q <= lim[..., 1] - margin_rad)
+    return np.asarray(np.all(inside, axis=-1))
 
 
 def _first_false(mask: NDArray[np.bool_]) -> tuple[int, ...]:

@@ -56,6 +56,10 @@ BoolArray = NDArray[np.bool_]
 #: of the reach (about 1e-11 m for a PhantomX leg) counts as on it, not beyond it.
 REACH_TOLERANCE = 1e-9
 
+Links = float | FloatArray
+"""Link lengths, metres: one float for a leg, or an array with one per leg (broadcasting
+against the points' leading axes) for several legs in one call."""
+
 
 def leg_fk(q: ArrayLike, geometry: LegGeometry) -> FloatArray:
     """Foot position of one leg from its joint angles (Table 1 + Eq. 1-2, closed form).
@@ -88,18 +92,27 @@ def leg_fk(q: ArrayLike, geometry: LegGeometry) -> FloatArray:
     array([ 0.118,  0.   , -0.138])
     """
     qa = as_float_array(q, "q", "leg_fk", (3,))
+    return _leg_fk(qa, geometry.coxa, geometry.femur, geometry.tibia)
+
+
+def _leg_fk(qa: FloatArray, lc: Links, lf: Links, lt: Links) -> FloatArray:
+    """:func:`leg_fk` on a validated ``(..., 3)`` float array, no checks.
+
+    ``lc, lf, lt`` are the link lengths (metres): floats, or arrays broadcasting against
+    ``qa[..., 0]`` (one leg per row: the robot's six legs in one call).
+    """
     t1 = qa[..., 0]
     t2 = qa[..., 1]
     t23 = t2 + qa[..., 2]
-    r = geometry.femur * np.cos(t2)
-    r += geometry.tibia * np.cos(t23)
-    r += geometry.coxa
+    r = lf * np.cos(t2)
+    r += lt * np.cos(t23)
+    r += lc
     out = np.empty(qa.shape)
     np.multiply(np.cos(t1), r, out=out[..., 0])
     np.multiply(np.sin(t1), r, out=out[..., 1])
     z = out[..., 2]
-    np.multiply(geometry.femur, np.sin(t2), out=z)
-    z += geometry.tibia * np.sin(t23)
+    np.multiply(lf, np.sin(t2), out=z)
+    z += lt * np.sin(t23)
     return out
 
 
@@ -227,25 +240,53 @@ def _leg_ik(pa: FloatArray, geometry: LegGeometry, check_limits: bool = False) -
             raise type(exc)(
                 str(exc).replace("p[0] = ", "p = ").replace("point [0]", "the point")
             ) from None
-    lc, lf, lt = geometry.coxa, geometry.femur, geometry.tibia
-    x, y, z = pa[..., 0], pa[..., 1], pa[..., 2]
-    out = np.empty(pa.shape)
-    theta1, theta2, theta3 = out[..., 0], out[..., 1], out[..., 2]
+    h, L_sq, cos_phi = _reach_terms(pa, geometry.coxa, geometry.femur, geometry.tibia)
+    if pa.size:
+        worst = float(np.abs(cos_phi).max())
+        if not worst <= 1.0 + REACH_TOLERANCE or float(L_sq.min()) <= 0.0:
+            bad = ~_solvable(L_sq, cos_phi)
+            idx = tuple(int(i) for i in np.argwhere(bad)[0])
+            raise UnreachableError(_unreachable_message(pa, idx, geometry))
+    out = _ik_angles(pa, h, L_sq, cos_phi, geometry.femur, geometry.tibia)
+    if check_limits:
+        _raise_if_past_limits(out, geometry)
+    return out
 
-    np.arctan2(y, x, out=theta1)  # Eq. 4
+
+def _reach_terms(
+    pa: FloatArray, lc: Links, lf: Links, lt: Links
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The reach of Eq. 9-10 for feet ``pa`` (..., 3), leg frame, no checks.
+
+    Returns L1 − Lc (m), L² (m², Eq. 9) and the argument of Eq. 10 (cos Φ); a target
+    is solvable where |cos Φ| ≤ 1 + :data:`REACH_TOLERANCE` and L² > 0.
+    """
+    x, y, z = pa[..., 0], pa[..., 1], pa[..., 2]
     h = np.hypot(x, y)  # L1
     h -= lc  # L1 - Lc
-    with np.errstate(over="ignore"):  # a far point: L² = inf, refused as out of reach below
+    with np.errstate(over="ignore"):  # a far point: L² = inf, refused as out of reach
         L_sq = h * h
         L_sq += z * z  # L², Eq. 9
     cos_phi = (lf * lf + lt * lt) - L_sq
     cos_phi *= 1.0 / (2.0 * lf * lt)  # the argument of Eq. 10
-    if pa.size:
-        worst = float(np.abs(cos_phi).max())
-        if not worst <= 1.0 + REACH_TOLERANCE or float(L_sq.min()) <= 0.0:
-            bad = (np.abs(cos_phi) > 1.0 + REACH_TOLERANCE) | (L_sq <= 0.0)
-            idx = tuple(int(i) for i in np.argwhere(bad)[0])
-            raise UnreachableError(_unreachable_message(pa, idx, geometry))
+    return h, L_sq, cos_phi
+
+
+def _solvable(L_sq: FloatArray, cos_phi: FloatArray) -> BoolArray:
+    """Where Eq. 8-10 have a solution (the foot within reach): see :func:`_reach_terms`."""
+    ok: BoolArray = (np.abs(cos_phi) <= 1.0 + REACH_TOLERANCE) & (L_sq > 0.0)
+    return ok
+
+
+def _ik_angles(
+    pa: FloatArray, h: FloatArray, L_sq: FloatArray, cos_phi: FloatArray, lf: Links, lt: Links
+) -> FloatArray:
+    """Eq. 4-8 and 10: the knee-up angles from :func:`_reach_terms` (whose ``L_sq`` and
+    ``cos_phi`` it overwrites). A target out of reach gives the angles of the nearest
+    edge of the reach (the cosines are clipped); the caller decides what to do."""
+    out = np.empty(pa.shape)
+    theta1, theta2, theta3 = out[..., 0], out[..., 1], out[..., 2]
+    np.arctan2(pa[..., 1], pa[..., 0], out=theta1)  # Eq. 4
     _clip_unit(cos_phi)
     np.arccos(cos_phi, out=theta3)  # Φ, Eq. 10
     theta3 -= math.pi  # Eq. 6
@@ -256,14 +297,26 @@ def _leg_ik(pa: FloatArray, geometry: LegGeometry, check_limits: bool = False) -
     cos_q2 /= L
     cos_q2 *= 1.0 / (2.0 * lf)  # the argument of Eq. 8
     _clip_unit(cos_q2)
-    np.arctan2(z, h, out=theta2)  # q1, Eq. 7
+    np.arctan2(pa[..., 2], h, out=theta2)  # q1, Eq. 7
     theta2 += np.arccos(cos_q2)  # θ2 = q1 + q2, Eq. 5
     if pa.size and float(theta2.max()) > math.pi:
         theta2[theta2 > math.pi] -= 2.0 * math.pi
-
-    if check_limits:
-        _raise_if_past_limits(out, geometry)
     return out
+
+
+def _leg_ik_reach(pa: FloatArray, lc: Links, lf: Links, lt: Links) -> tuple[FloatArray, BoolArray]:
+    """The knee-up IK of ``pa`` (..., 3) without raising: (angles, solvable).
+
+    The angles are NaN where the target is out of reach. No input checks."""
+    h, L_sq, cos_phi = _reach_terms(pa, lc, lf, lt)
+    ok = _solvable(L_sq, cos_phi)
+    everywhere = bool(ok.all())
+    if not everywhere:
+        L_sq[~ok] = 1.0  # any positive L: those angles are replaced by NaN below
+    q = _ik_angles(pa, h, L_sq, cos_phi, lf, lt)
+    if not everywhere:
+        q[~ok] = np.nan
+    return q, ok
 
 
 def _clip_unit(a: FloatArray) -> None:
@@ -296,12 +349,8 @@ def reachable(p: ArrayLike, geometry: LegGeometry, *, check_limits: bool = False
     array([ True, False])
     """
     pa = as_float_array(p, "p", "reachable", (3,))
-    lf, lt = geometry.femur, geometry.tibia
-    L_sq = np.hypot(pa[..., 0], pa[..., 1]) - geometry.coxa
-    L_sq *= L_sq
-    L_sq += pa[..., 2] ** 2
-    cos_phi = ((lf * lf + lt * lt) - L_sq) / (2.0 * lf * lt)
-    ok: BoolArray = (np.abs(cos_phi) <= 1.0 + REACH_TOLERANCE) & (L_sq > 0.0)
+    _, L_sq, cos_phi = _reach_terms(pa, geometry.coxa, geometry.femur, geometry.tibia)
+    ok = _solvable(L_sq, cos_phi)
     if check_limits and np.any(ok):
         safe = np.where(ok[..., None], pa, _a_reachable_point(geometry))
         ok &= within_limits(leg_ik(safe, geometry), geometry)
