@@ -933,9 +933,15 @@ def _matplotlib_backend_ok() -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``hexakit`` command; returns the exit status."""
+    raw = list(sys.argv[1:] if argv is None else argv)
+    if raw == ["--version"]:
+        # Answered before build_parser(), whose help texts import the controller and
+        # scenario lists (numpy, pymunk): `hexakit --version` starts at once. Exits as
+        # argparse's version action does.
+        print(f"hexakit {__version__}")
+        raise SystemExit(0)
     try:
         parser = build_parser()
-        raw = list(sys.argv[1:] if argv is None else argv)
         args = parser.parse_args(raw)
         args.argv_shown = raw[1:] if raw and raw[0] == "bench" else raw
         if getattr(args, "run", None) is None:
