@@ -1,0 +1,114 @@
+"""N robots in one call equal N single calls, and the IK that reports reach (issue 12)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from hexakit.geometry import HexapodGeometry, LegGeometry, phantomx
+from hexakit.kinematics import (
+    InputError,
+    UnreachableError,
+    neutral_feet,
+    robot_fk,
+    robot_ik,
+    robot_ik_reach,
+)
+
+ROBOT = phantomx()
+#: The PhantomX with unlike legs: the middle pair longer (the one-call path with (6,) links).
+UNLIKE = HexapodGeometry(
+    legs=tuple(
+        LegGeometry(leg.coxa, leg.femur * (1.2 if i in (1, 4) else 1.0), leg.tibia)
+        for i, leg in enumerate(ROBOT.legs)
+    ),
+    mounts=ROBOT.mounts,
+    mount_yaw=ROBOT.mount_yaw,
+)
+ROBOTS = st.sampled_from([ROBOT, UNLIKE])
+
+offsets = st.integers(1, 6).flatmap(
+    lambda n: arrays(np.float64, (n, 6, 3), elements=st.floats(-0.15, 0.15))
+)
+angles = st.integers(1, 6).flatmap(
+    lambda n: arrays(np.float64, (n, 6, 3), elements=st.floats(-3.0, 3.0))
+)
+
+
+@given(angles, ROBOTS)
+def test_batched_fk_equals_single_calls(q: np.ndarray, robot: HexapodGeometry) -> None:
+    batch = robot_fk(q, robot)
+    single = np.stack([robot_fk(qi, robot) for qi in q])
+    np.testing.assert_array_equal(batch, single)
+
+
+@given(offsets, ROBOTS)
+def test_batched_reach_ik_equals_single_calls(d: np.ndarray, robot: HexapodGeometry) -> None:
+    feet = neutral_feet(robot) + d
+    q, ok = robot_ik_reach(feet, robot)
+    for i in range(len(feet)):
+        qi, oki = robot_ik_reach(feet[i], robot)
+        np.testing.assert_array_equal(q[i], qi)
+        np.testing.assert_array_equal(ok[i], oki)
+
+
+@given(offsets, ROBOTS)
+def test_reach_ik_where_reachable_and_raises_where_not(
+    d: np.ndarray, robot: HexapodGeometry
+) -> None:
+    feet = neutral_feet(robot) + d
+    q, ok = robot_ik_reach(feet, robot)
+    assert q.shape == feet.shape and ok.shape == feet.shape[:-1]
+    # Where reachable, the FK of the angles puts the foot on its target.
+    np.testing.assert_allclose(
+        robot_fk(np.where(ok[..., None], q, 0.0), robot)[ok], feet[ok], atol=1e-9
+    )
+    assert np.isnan(q[~ok]).all() and not np.isnan(q[ok]).any()
+    # Where not, the raising IK refuses that foot (the other legs standing neutral).
+    neutral = neutral_feet(robot)
+    for i, leg in zip(*np.nonzero(~ok), strict=True):
+        one = neutral.copy()
+        one[leg] = feet[i, leg]
+        with pytest.raises(UnreachableError, match="robot_ik: leg"):
+            robot_ik(one, robot)
+    # And where every leg is reachable, it is robot_ik's own answer.
+    full = ok.all(axis=-1)
+    if full.any():
+        np.testing.assert_array_equal(robot_ik(feet[full], robot), q[full])
+
+
+@settings(max_examples=50)
+@given(offsets, st.floats(0.0, 0.02), st.floats(0.0, 0.1))
+def test_margins_only_narrow_the_reach(d: np.ndarray, margin_m: float, limit_rad: float) -> None:
+    feet = neutral_feet(ROBOT) + d
+    q, ok = robot_ik_reach(feet, ROBOT)
+    q2, narrow = robot_ik_reach(
+        feet, ROBOT, reach_margin_m=margin_m, check_limits=True, limit_margin_rad=limit_rad
+    )
+    np.testing.assert_array_equal(q, q2)  # the same angles, a stricter mask
+    assert not (narrow & ~ok).any()
+    lim = ROBOT.legs[0].limits
+    inside = (q2 >= lim[:, 0] + limit_rad) & (q2 <= lim[:, 1] - limit_rad)
+    assert inside.all(axis=-1)[narrow].all()
+
+
+def test_reach_ik_checks_its_inputs() -> None:
+    feet = neutral_feet(ROBOT)
+    with pytest.raises(InputError, match=r"robot_ik_reach: feet must have shape \(\.\.\., 6, 3\)"):
+        robot_ik_reach(feet[:5], ROBOT)
+    with pytest.raises(InputError, match="reach_margin_m must be a non-negative length"):
+        robot_ik_reach(feet, ROBOT, reach_margin_m=-0.01)
+    with pytest.raises(InputError, match="limit_margin_rad must be a non-negative angle"):
+        robot_ik_reach(feet, ROBOT, limit_margin_rad=float("nan"))
+
+
+def test_reach_ik_in_the_world_frame() -> None:
+    pose = np.array([1.0, -2.0, ROBOT.standing_height + 0.01, 0.05, -0.03, 0.7])
+    q0 = robot_ik(neutral_feet(ROBOT), ROBOT)
+    planted = robot_fk(q0, ROBOT, pose)
+    q, ok = robot_ik_reach(planted, ROBOT, pose)
+    assert ok.all()
+    np.testing.assert_allclose(q, q0, atol=1e-9)
