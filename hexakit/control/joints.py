@@ -18,9 +18,14 @@ with them, and takes a shortcut only where it is exact:
   vectors (:meth:`JointBank._linear_maps`), so the maps *are* the reference, without
   its limits.
 * The map also predicts every period's torque and speed. The first period in which any
-  joint would touch a limit is run by the reference step, for all joints at once; from
-  the state after it the map predicts again. In the ``multi`` scene about 44% of the
-  gait ticks have a femur saturating, for one to three periods at the start of the tick.
+  joint would touch a limit is run by the reference step, for all joints at once (and
+  so are the periods right after it that the prediction marks too); from the state
+  reached, the map predicts again. In the ``multi`` scene about 44% of the gait ticks
+  have a femur saturating, for one to three periods at the start of the tick; in a
+  batch of many robots some joint touches a limit in most periods, and the bank runs
+  the reference for nearly every period, all robots at once. (Running the reference
+  on the touching joints alone was measured, and was slower for one robot and barely
+  faster for 256: numpy's cost here is per call, not per element.)
 
 So each period is run either by the reference or by a map that equals it to rounding
 (the tests hold the two to 1e-9). The bank works on any joint shape ``(..., 3)``:
