@@ -1,6 +1,6 @@
 """Per-call cost of the numeric core for 1 to 256 robots, and the start-up (issue 12).
 
-Prints, in µs: one gait tick of PID + servo (``JointBank.advance``, 10 servo periods,
+Prints, in µs of CPU time (the best of several repeats): one gait tick of PID + servo (``JointBank.advance``, 10 servo periods,
 18 joints per robot, walking targets with the stance gravity load, which saturates the
 femurs' torque in about half the ticks), ``robot_fk`` and ``robot_ik`` (and the new
 ``robot_ik_reach``) on ``(N, 6, 3)`` arrays for N = 1, 8, 64, 256; and the wall time of
@@ -21,6 +21,7 @@ Never part of the test run.
 from __future__ import annotations
 
 import os
+import resource
 
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
@@ -42,12 +43,13 @@ VERSION_CODE = "import sys; from hexakit.cli import main; sys.exit(main(['--vers
 
 
 def _best(fn: Any, seconds: float = 0.25, repeat: int = 5) -> float:
-    """Best time of one call of ``fn``, seconds (timeit, the minimum of ``repeat``)."""
-    t0 = time.perf_counter()
+    """Best CPU time of one call of ``fn``, seconds (timeit on the process's CPU clock,
+    the minimum of ``repeat``: steadier than wall time on a shared machine)."""
+    t0 = time.process_time()
     fn()
-    once = max(time.perf_counter() - t0, 1e-7)
+    once = max(time.process_time() - t0, 1e-6)
     number = max(1, int(seconds / repeat / once))
-    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
+    return min(timeit.repeat(fn, number=number, repeat=repeat, timer=time.process_time)) / number
 
 
 def measure_core() -> dict[str, Any]:
@@ -91,23 +93,28 @@ def measure_core() -> dict[str, Any]:
 
 
 def measure_startup(pythonpath: str | None) -> dict[str, float]:
-    """Median and minimum wall time (ms) of ``python -c pass`` and ``hexakit --version``."""
+    """Wall time (median and minimum, ms) and CPU time (median, ms, user + system of the
+    child) of ``python -c pass`` and of ``hexakit --version``."""
     env = dict(os.environ)
     if pythonpath is not None:
         env["PYTHONPATH"] = pythonpath
     result = {}
     cwd = tempfile.gettempdir()  # `python -c` puts the working directory first on sys.path
     for name, code in (("python -c pass", "pass"), ("hexakit --version", VERSION_CODE)):
-        times = []
+        wall, cpu = [], []
         for _ in range(START_RUNS + 2):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(
                 [sys.executable, "-c", code], env=env, check=True, capture_output=True, cwd=cwd
             )
-            times.append(time.perf_counter() - t0)
-        times = sorted(times[2:])  # the first two warm the file cache
-        result[name] = statistics.median(times) * 1e3
-        result[name + " (min)"] = times[0] * 1e3
+            wall.append(time.perf_counter() - t0)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+        wall, cpu = sorted(wall[2:]), sorted(cpu[2:])  # the first two warm the file cache
+        result[name] = statistics.median(wall) * 1e3
+        result[name + " (min)"] = wall[0] * 1e3
+        result[name + " (cpu)"] = statistics.median(cpu) * 1e3
     return result
 
 
@@ -168,13 +175,21 @@ def main() -> None:
                     f"{_fmt(None if v is None else v / n)}"
                 )
             print(line)
-    print(f"\nstart-up, ms (median of {START_RUNS}; min)   [`{sys.executable} -c ...`]")
+    print(
+        f"\nstart-up, ms: wall median of {START_RUNS} (min), CPU median"
+        f"   [`{sys.executable} -c ...`]"
+    )
     for name in ("python -c pass", "hexakit --version"):
         s = new["startup"]
-        line = f"  {name:<18} {s[name]:6.1f} ({s[name + ' (min)']:5.1f})"
+        line = (
+            f"  {name:<18} {s[name]:6.1f} ({s[name + ' (min)']:5.1f}) cpu {s[name + ' (cpu)']:5.1f}"
+        )
         if base is not None:
             b = base["startup"]
-            line += f"   baseline {b[name]:6.1f} ({b[name + ' (min)']:5.1f})"
+            line += (
+                f"   baseline {b[name]:6.1f} ({b[name + ' (min)']:5.1f})"
+                f" cpu {b[name + ' (cpu)']:5.1f}"
+            )
         print(line)
     over = new["startup"]["hexakit --version"] - new["startup"]["python -c pass"]
     print(f"  hexakit --version over python -c pass: {over:.1f} ms (goal <= 50)")

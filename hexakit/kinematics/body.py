@@ -21,6 +21,7 @@ are one call: keep the feet fixed in the world and change the pose given to
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -444,7 +445,7 @@ def robot_ik_reach(
     """
     p_leg = _feet_in_legs(feet, geometry, pose, "robot_ik_reach")
     margin = np.asarray(reach_margin_m, dtype=np.float64)
-    if margin.shape not in ((), (6,)) or not np.all(np.isfinite(margin)) or np.any(margin < 0):
+    if margin.shape not in ((), (6,)) or not float(margin.min()) >= 0 or margin.max() == math.inf:
         raise InputError(
             "robot_ik_reach: reach_margin_m must be a non-negative length in metres, one "
             f"or one per leg (6,), got {reach_margin_m!r}"
@@ -454,15 +455,13 @@ def robot_ik_reach(
             "robot_ik_reach: limit_margin_rad must be a non-negative angle in radians, "
             f"got {limit_margin_rad!r}"
         )
-    lc, lf, lt = _links(geometry)
-    q, ok = _leg_ik_reach(p_leg, lc, lf, lt)
-    if margin.any():
+    reach_sq = None
+    if margin.any():  # lo + margin <= L <= hi - margin, compared as squares
         lengths = geometry.link_lengths
         lo = np.abs(lengths[:, 1] - lengths[:, 2]) + margin
         hi = lengths[:, 1] + lengths[:, 2] - margin
-        h = np.hypot(p_leg[..., 0], p_leg[..., 1]) - lengths[:, 0]
-        L_sq = h * h + p_leg[..., 2] * p_leg[..., 2]
-        ok &= (L_sq >= lo * lo) & (L_sq <= hi * hi)
+        reach_sq = (lo * lo, hi * hi)
+    q, ok = _leg_ik_reach(p_leg, *_links(geometry), reach_sq)
     if check_limits:
         ok &= _within_limits(q, geometry, limit_margin_rad)
     return q, ok
@@ -483,9 +482,25 @@ def _within_limits(
 ) -> NDArray[np.bool_]:
     """(..., 6): every joint of the leg within its limits narrowed by ``margin_rad``
     (NaN angles are not)."""
-    lim = np.stack([leg.limits for leg in geometry.legs])  # (6, 3, 2)
+    lim = _leg_limits(geometry)
     inside = (q >= lim[..., 0] + margin_rad) & (q <= lim[..., 1] - margin_rad)
     return np.asarray(np.all(inside, axis=-1))
+
+
+_LIMITS: dict[int, tuple[weakref.ref[HexapodGeometry], FloatArray]] = {}
+
+
+def _leg_limits(geometry: HexapodGeometry) -> FloatArray:
+    """The six legs' joint limits, a read-only (6, 3, 2) array of (min, max) radians,
+    made once per geometry (the geometry is frozen)."""
+    entry = _LIMITS.get(id(geometry))
+    if entry is not None and entry[0]() is geometry:
+        return entry[1]
+    lim = np.stack([leg.limits for leg in geometry.legs])
+    lim.flags.writeable = False
+    key = id(geometry)
+    _LIMITS[key] = (weakref.ref(geometry, lambda _: _LIMITS.pop(key, None)), lim)
+    return lim
 
 
 def _first_false(mask: NDArray[np.bool_]) -> tuple[int, ...]:

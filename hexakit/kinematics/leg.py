@@ -304,18 +304,26 @@ def _ik_angles(
     return out
 
 
-def _leg_ik_reach(pa: FloatArray, lc: Links, lf: Links, lt: Links) -> tuple[FloatArray, BoolArray]:
-    """The knee-up IK of ``pa`` (..., 3) without raising: (angles, solvable).
+def _leg_ik_reach(
+    pa: FloatArray,
+    lc: Links,
+    lf: Links,
+    lt: Links,
+    reach_sq: tuple[FloatArray, FloatArray] | None = None,
+) -> tuple[FloatArray, BoolArray]:
+    """The knee-up IK of ``pa`` (..., 3) without raising: (angles, reachable).
 
-    The angles are NaN where the target is out of reach. No input checks."""
+    Reachable: solvable, and with ``reach_sq`` = (lo², hi²) also lo² ≤ L² ≤ hi² (m²).
+    The angles are NaN where the target is not solvable. No input checks."""
     h, L_sq, cos_phi = _reach_terms(pa, lc, lf, lt)
-    ok = _solvable(L_sq, cos_phi)
-    everywhere = bool(ok.all())
+    solvable = _solvable(L_sq, cos_phi)
+    ok = solvable if reach_sq is None else solvable & (L_sq >= reach_sq[0]) & (L_sq <= reach_sq[1])
+    everywhere = bool(solvable.all())
     if not everywhere:
-        L_sq[~ok] = 1.0  # any positive L: those angles are replaced by NaN below
+        L_sq[~solvable] = 1.0  # any positive L: those angles are replaced by NaN below
     q = _ik_angles(pa, h, L_sq, cos_phi, lf, lt)
     if not everywhere:
-        q[~ok] = np.nan
+        q[~solvable] = np.nan
     return q, ok
 
 
