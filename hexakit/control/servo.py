@@ -133,13 +133,14 @@ def stance_load_torque(
     """
     qa = np.asarray(q, dtype=np.float64)
     s = np.asarray(stance, dtype=bool)
-    n = np.maximum(s.sum(axis=-1, keepdims=True), 1)
-    fz = np.where(s, body_mass_kg * GRAVITY_MPS2 / n, 0.0)  # (..., 6), newtons
+    n = np.maximum(np.add.reduce(s, axis=-1, keepdims=True), 1)
+    fz = s * (body_mass_kg * GRAVITY_MPS2 / n)  # (..., 6), newtons; 0 on a swing leg
     # Jᵀ·(0, 0, fz) needs only the Jacobian's z row, ∂z/∂q (see leg_jacobian):
     # (0, Lf cos θ2 + Lt cos(θ2 + θ3), Lt cos(θ2 + θ3)).
-    lf, lt = geometry.link_lengths[:, 1], geometry.link_lengths[:, 2]
-    lt_c23 = lt * np.cos(qa[..., 1] + qa[..., 2])
+    lengths = geometry.link_lengths
+    t2 = qa[..., 1]
+    lt_c23 = lengths[:, 2] * np.cos(t2 + qa[..., 2])
     tau = np.zeros(qa.shape)
-    tau[..., 1] = fz * (lf * np.cos(qa[..., 1]) + lt_c23)
-    tau[..., 2] = fz * lt_c23
+    np.multiply(fz, lengths[:, 1] * np.cos(t2) + lt_c23, out=tau[..., 1])
+    np.multiply(fz, lt_c23, out=tau[..., 2])
     return tau
