@@ -189,7 +189,12 @@ def traverse(
     mid = 0.5 * (near[ray, seg] + far[ray, seg])
     p = o[ray] + mid[:, None] * u[ray]
     ij = np.floor(p / cell_m).astype(np.int64)
-    return RaySegments(ray.astype(np.int64), ij[:, 0], ij[:, 1], far[ray, seg])
+    far_t = far[ray, seg]
+    # A ray starting within rounding of a grid line crosses it a hair after t = 0: the
+    # two pieces lie in one cell. Keep each run of one cell once (its last, farthest row).
+    last = np.ones(len(ray), dtype=bool)
+    last[:-1] = ~((ray[:-1] == ray[1:]) & np.all(ij[:-1] == ij[1:], axis=1))
+    return RaySegments(ray[last].astype(np.int64), ij[last, 0], ij[last, 1], far_t[last])
 
 
 class OccupancyGrid:

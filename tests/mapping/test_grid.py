@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from hexakit.errors import InputError
@@ -158,6 +158,7 @@ def test_no_cell_beyond_a_hit_is_changed_by_that_ray(
     angle=st.floats(-math.pi, math.pi),
     length=st.floats(0.0, 2.0),
 )
+@example(o=(0.0, 0.6), angle=1.192092896e-07, length=1.0)  # starts on a line: found once
 def test_traverse_walks_one_connected_chain_of_cells(
     o: tuple[float, float], angle: float, length: float
 ) -> None:
