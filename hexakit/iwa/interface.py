@@ -27,7 +27,8 @@ class SensorInfo(NamedTuple):
     """Where one proximity sensor sits on the body and where it looks."""
 
     name: str
-    """The paper's name: ``front``, ``R1``..``R3``, ``L1``..``L3`` (or ``rear``)."""
+    """The paper's name: ``front``, ``R1``..``R3``, ``L1``..``L3`` (or ``rear``); the extra
+    front beams ``front_low``, ``front_high``, ``front_up`` (``hexakit.world.sensors``)."""
     bearing_rad: float
     """Direction of the beam's centre, rad, body frame, from +x counter-clockwise."""
     cone_rad: float
@@ -37,7 +38,12 @@ class SensorInfo(NamedTuple):
     y_m: float
     """Mount position, m, body frame (left)."""
     range_m: float
-    """The farthest it sees, m; the reading when nothing is in the beam."""
+    """The farthest it sees, m (along the beam); the reading when nothing is in the beam."""
+    height_m: float = 0.10
+    """Mount height above the ground under the body at its nominal height, m."""
+    tilt_rad: float = 0.0
+    """Pitch of the beam, rad, **positive down** (0: horizontal). A reading d hit at
+    height ``height_m − d·sin(tilt_rad)`` and ``d·cos(tilt_rad)`` ahead of the mount."""
 
 
 PAPER_SENSORS: tuple[SensorInfo, ...] = (

@@ -1,7 +1,7 @@
 """Scenarios: one TOML format for the built-in scenes and for users' files.
 
 Metres and seconds; degrees at this edge only (``heading_deg``, ``yaw_deg``,
-``beam_width_deg``)::
+``beam_width_deg``, ``*_tilt_deg``)::
 
     name = "my field"
     duration_s = 60.0
@@ -61,6 +61,10 @@ Optional tables (every key optional, defaults shown):
     front_rays = 9
     noise_std_m = 0.0
     rear = false            # add a rear-facing sensor
+    extra_front = false     # add front_low, front_high, front_up (hexakit.world.sensors)
+    front_high_m = 0.20     # front_high's height, m
+    front_low_tilt_deg = 10.0    # front_low's tilt, positive down (0, 80]
+    front_up_tilt_deg = -15.0    # front_up's tilt, negative: up [-80, 0)
 
     [terrain]               # the ground's height (hexakit.world.terrain): absent = flat
     kind = "ramp"           # flat | heightmap | ramp | rough, each with its own keys
@@ -98,7 +102,15 @@ from hexakit.config import MAX_COORDINATE_M, MAX_SIZE_M, TableReader, describe, 
 from hexakit.errors import ScenarioError
 from hexakit.geometry import HexapodGeometry
 from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, distance_to, is_convex
-from hexakit.world.sensors import SensorMount, paper_layout
+from hexakit.world.sensors import (
+    FRONT_HIGH_M,
+    FRONT_LOW_TILT,
+    FRONT_UP_TILT,
+    MAX_TILT,
+    SensorMount,
+    front_extras,
+    paper_layout,
+)
 from hexakit.world.terrain import FlatGround, Terrain, terrain_from_table
 from hexakit.world.world import ARENA_WALL_HALF_M, Arena
 
@@ -149,10 +161,25 @@ class SensorOptions:
     rear: bool = False
     front_beam_width: float = math.radians(70.0)
     front_rays: int = 9
+    extra_front: bool = False
+    """Add the beams that see what the robot would hit (``front_low``, ``front_high``,
+    ``front_up``: :func:`~hexakit.world.sensors.front_extras`) after the paper's seven.
+    Off by default for now: the controllers that read the IWA's sensors by name ignore
+    them (the IWA, the paper's IWA, Bug2 and DWA run the paper's scenes exactly as
+    without them), but the map-and-plan navigator folds every beam into its map as a
+    horizontal cone, and the board and the sensors figure draw seven; turn it on in a
+    scene with low obstacles or overhangs (``[sensors] extra_front = true``)."""
+    front_high_m: float = FRONT_HIGH_M
+    """``front_high``'s height, m."""
+    front_low_tilt: float = FRONT_LOW_TILT
+    """``front_low``'s tilt, rad, positive down."""
+    front_up_tilt: float = FRONT_UP_TILT
+    """``front_up``'s tilt, rad (negative: up)."""
 
     def mounts(self, geometry: HexapodGeometry) -> tuple[SensorMount, ...]:
-        """The paper's layout (:func:`~hexakit.world.sensors.paper_layout`) with these options."""
-        return paper_layout(
+        """The paper's layout (:func:`~hexakit.world.sensors.paper_layout`) with these
+        options, then the extra front beams when ``extra_front``."""
+        paper = paper_layout(
             geometry,
             range_m=self.range_m,
             height=self.height,
@@ -162,6 +189,19 @@ class SensorOptions:
             rear=self.rear,
             front_beam_width=self.front_beam_width,
             front_rays=self.front_rays,
+        )
+        if not self.extra_front:
+            return paper
+        return paper + front_extras(
+            geometry,
+            range_m=self.range_m,
+            height=self.height,
+            beam_width=self.front_beam_width,
+            rays=self.front_rays,
+            noise_std_m=self.noise_std_m,
+            high_height=self.front_high_m,
+            low_tilt=self.front_low_tilt,
+            up_tilt=self.front_up_tilt,
         )
 
 
@@ -211,6 +251,18 @@ class Scenario:
     """Where it came from: a file path, or ``builtin:NAME``."""
     text: str = ""
     """The TOML text it was read from (kept in logs)."""
+
+
+def _tilt(r: TableReader, key: str, default: float, *, down: bool) -> float:
+    """A beam's tilt (degrees in the file, radians out): (0°, 80°] down or [-80°, 0°) up."""
+    limit = math.degrees(MAX_TILT)
+    if not r.has(key):
+        return default
+    deg = r.number(key, magnitude=limit)
+    if (deg <= 0.0) if down else (deg >= 0.0):
+        allowed = f"(0, {limit:g}] degrees, down" if down else f"[-{limit:g}, 0) degrees, up"
+        raise r.fail(key, allowed, deg)
+    return math.radians(deg)
 
 
 def _obstacle(r: TableReader) -> Obstacle:
@@ -372,6 +424,10 @@ def parse_scenario(
                 )
             ),
             s.integer("front_rays", d.front_rays, minimum=1, maximum=MAX_RAYS),
+            s.boolean("extra_front", d.extra_front),
+            s.number("front_high_m", d.front_high_m, non_negative=True, maximum=MAX_SIZE_M),
+            _tilt(s, "front_low_tilt_deg", d.front_low_tilt, down=True),
+            _tilt(s, "front_up_tilt_deg", d.front_up_tilt, down=False),
         )
         s.done()
     controller = ControllerTable()

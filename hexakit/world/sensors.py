@@ -1,15 +1,47 @@
-"""Ray-cast proximity sensors (paper §2: one at the front, three on each side).
+"""Ray-cast proximity sensors (paper §2: one at the front, three on each side), in 3D.
 
-Each sensor is mounted on the body at (x, y) and a yaw, in the body frame (REP 103),
-at a height above the ground; it sees only obstacles taller than that height. A beam
-of ``rays`` rays spread over ``beam_width`` reports the nearest hit. Readings are
-metres from the sensor, the range when nothing is in it, with optional Gaussian noise
-drawn from an explicit, seeded generator.
+Each sensor is mounted on the body at (x, y) and a yaw, in the body frame (REP 103), at
+a height above the ground, and its beam may tilt (``tilt``, rad, **positive down**): at a
+distance s along the beam its height is ``height − s·sin(tilt)``. A beam sees an obstacle
+where that height is inside the obstacle's z-range [z_min, height] (a horizontal beam at
+0.10 m sees what is taller than 0.10 m and starts below it), and meets the ground where
+its height falls to the ground's (rising ground, a ramp). A beam of ``rays`` rays spread
+over ``beam_width`` (in the body's plane, all at the same tilt) reports the nearest hit.
+Readings are metres from the sensor along the beam, the range when nothing is in it, with
+optional Gaussian noise drawn from an explicit, seeded generator.
 
 The paper's names: D is the front sensor; DR1, DR2, DR3 and DL1, DL2, DL3 are the right
 and left side sensors, front to rear, one by each leg. hexakit calls them ``front``,
 ``R1``...``R3``, ``L1``...``L3``; an optional ``rear`` sensor (beyond the paper) looks
-backward, for reversing safely.
+backward, for reversing safely. These seven (eight) are horizontal at 0.10 m.
+
+What the robot would hit (beyond the paper; :func:`front_extras`, ``[sensors] extra_front =
+true``). The paper's beams at 0.10 m miss everything lower (a 5 cm
+bar) and everything that starts higher (a table top the body would hit), so three more
+beams share the front sensor's mount and cone (70°, the robot's width at Dmin):
+
+==============  =======  ======  ==========================================================
+name            height   tilt    sees
+==============  =======  ======  ==========================================================
+``front_low``   0.10 m   10° ↓   the ground 0.58 m ahead (its range: a reading below it is
+                                 something standing on the ground, or the ground rising);
+                                 it dips below 2 cm from 0.46 m on, so a low bar is seen
+                                 before the robot reaches Dmin (0.45 m)
+``front_high``  0.20 m   0°      anything across 0.20 m: an overhang the body and knees
+                                 (up to about 0.17 m) would hit, seen as early as a wall
+``front_up``    0.10 m   15° ↑   the underside of an overhang, z = 0.10 + d·sin 15° (up to
+                                 0.36 m at 1 m): how much room there is below it
+==============  =======  ======  ==========================================================
+
+A controller tells the cases apart by which beams see it (a hit's height is
+``height − d·sin(tilt)``, :class:`~hexakit.iwa.interface.SensorInfo` gives both): only
+``front_low`` → something low, step over it (or around, if its top, the highest
+``front_low`` hit while approaching, is above the step limit); ``front_high`` and/or
+``front_up`` but not ``front`` nor ``front_low`` → an overhang with room below it at least
+the height ``front_up`` reads, crouch under it if that clears the crouched robot;
+``front`` (and the others) → a wall, go around. On flat ground ``front_low`` reads its
+range, so a controller that knows nothing of it (and treats a reading below the range as
+an obstacle) sees nothing there.
 """
 
 from __future__ import annotations
@@ -23,11 +55,31 @@ from numpy.typing import NDArray
 
 from hexakit.errors import InputError
 from hexakit.geometry import HexapodGeometry
-from hexakit.world.world import World
+from hexakit.world.world import GROUND, NOTHING, World
 
 FloatArray = NDArray[np.float64]
 
-NOTHING = -2  # the obstacle index of a reading that hit nothing
+__all__ = [
+    "FRONT_HIGH_M",
+    "FRONT_LOW_TILT",
+    "FRONT_UP_TILT",
+    "GROUND",
+    "NOTHING",
+    "ProximityReading",
+    "ProximitySensors",
+    "SensorMount",
+    "front_extras",
+    "paper_layout",
+]
+
+FRONT_LOW_TILT = math.radians(10.0)
+"""``front_low``'s tilt (rad, down): from 0.10 m it meets flat ground 0.58 m ahead, beyond
+the IWA's Dmin plus its hysteresis (0.53 m), so on flat ground it never reads nearer
+than what the controllers take for a clear front."""
+FRONT_UP_TILT = math.radians(-15.0)
+"""``front_up``'s tilt (rad; negative: up)."""
+FRONT_HIGH_M = 0.20
+"""``front_high``'s height (m): above the body plate and the knees of the standing robot."""
 
 
 @dataclass(frozen=True)
@@ -41,14 +93,18 @@ class SensorMount:
     yaw : float, rad
         Direction of the beam's centre, from body +x, counter-clockwise.
     height : float, m
-        Mount height above the ground; only taller obstacles are seen.
+        Mount height above the ground under the body when the body stands at its
+        nominal height (:meth:`ProximitySensors.read` moves it with the body).
     range_m : float, m
+        How far along the beam it looks (slant).
     beam_width : float, rad
         Full angle of the beam (0: a single ray).
     rays : int
         Rays across the beam (1 when ``beam_width`` is 0).
     noise_std_m : float, m
         Standard deviation of the Gaussian noise on each reading.
+    tilt : float, rad
+        Pitch of the beam, positive down (0: horizontal), within ±80°.
     """
 
     name: str
@@ -60,9 +116,10 @@ class SensorMount:
     beam_width: float = 0.0
     rays: int = 1
     noise_std_m: float = 0.0
+    tilt: float = 0.0
 
     def __post_init__(self) -> None:
-        for field in ("x", "y", "yaw", "height", "range_m", "beam_width", "noise_std_m"):
+        for field in ("x", "y", "yaw", "height", "range_m", "beam_width", "noise_std_m", "tilt"):
             v = getattr(self, field)
             if not math.isfinite(v):
                 raise InputError(f"sensor {self.name!r}: {field} must be finite, got {v!r}")
@@ -72,6 +129,15 @@ class SensorMount:
             raise InputError(
                 f"sensor {self.name!r}: beam_width and noise_std_m must be >= 0 and rays >= 1"
             )
+        if abs(self.tilt) > MAX_TILT:
+            raise InputError(
+                f"sensor {self.name!r}: tilt must be within ±{math.degrees(MAX_TILT):g}° "
+                f"(rad, positive down), got {self.tilt!r}"
+            )
+
+
+MAX_TILT = math.radians(80.0)
+"""The steepest beam (rad, up or down)."""
 
 
 class ProximityReading(NamedTuple):
@@ -85,7 +151,10 @@ class ProximityReading(NamedTuple):
     y: float
     """Hit point (world frame, m); NaN when nothing is seen."""
     obstacle: int
-    """Index of the obstacle seen; −1 an arena wall; −2 (NOTHING) when nothing is seen."""
+    """Index of the obstacle seen; −1 an arena wall; −3 (GROUND) the terrain; −2 (NOTHING)
+    when nothing is seen."""
+    z: float = math.nan
+    """Hit point (world z, m); NaN when nothing is seen."""
 
 
 def paper_layout(
@@ -129,6 +198,62 @@ def paper_layout(
     return tuple(mounts)
 
 
+def front_extras(
+    geometry: HexapodGeometry,
+    *,
+    range_m: float = 1.0,
+    height: float = 0.10,
+    beam_width: float = math.radians(70.0),
+    rays: int = 9,
+    noise_std_m: float = 0.0,
+    high_height: float = FRONT_HIGH_M,
+    low_tilt: float = FRONT_LOW_TILT,
+    up_tilt: float = FRONT_UP_TILT,
+) -> tuple[SensorMount, ...]:
+    """The three beams that see what the robot would hit: ``front_low``, ``front_high``,
+    ``front_up`` (the module's table), on the front sensor's mount and cone.
+
+    ``front_low``'s range is where it meets flat ground, ``height / sin(low_tilt)`` (or
+    ``range_m`` if nearer): it cannot see farther on flat ground, and reading its range
+    means "flat ground ahead, nothing on it".
+    """
+    if not 0.0 < low_tilt <= MAX_TILT or not -MAX_TILT <= up_tilt < 0.0:
+        raise InputError(
+            "front_extras: low_tilt must be in (0°, 80°] (down) and up_tilt in [-80°, 0°) (up)"
+        )
+    front_x = max(x for x, _ in geometry.outline)
+    ground_m = height / math.sin(low_tilt) if height > 0 else range_m
+    return (
+        SensorMount(
+            "front_low",
+            front_x,
+            0.0,
+            0.0,
+            height,
+            min(range_m, ground_m),
+            beam_width,
+            rays,
+            noise_std_m,
+            low_tilt,
+        ),
+        SensorMount(
+            "front_high", front_x, 0.0, 0.0, high_height, range_m, beam_width, rays, noise_std_m
+        ),
+        SensorMount(
+            "front_up",
+            front_x,
+            0.0,
+            0.0,
+            height,
+            range_m,
+            beam_width,
+            rays,
+            noise_std_m,
+            up_tilt,
+        ),
+    )
+
+
 class ProximitySensors:
     """A set of mounted sensors reading a :class:`~hexakit.world.world.World`.
 
@@ -148,33 +273,80 @@ class ProximitySensors:
         self.names = tuple(s.name for s in mounts)
         self.rng = rng
 
-    def read(self, world: World) -> list[ProximityReading]:
-        """Every sensor's reading, in mount order."""
+    def read(
+        self,
+        world: World,
+        height_offset_m: float = 0.0,
+        roll: float = 0.0,
+        pitch: float = 0.0,
+    ) -> list[ProximityReading]:
+        """Every sensor's reading, in mount order.
+
+        Parameters
+        ----------
+        world : World
+        height_offset_m : float, m
+            How far the body stands above its nominal height (negative: crouched). A
+            beam starts at world z = terrain under the body centre + ``height`` + this.
+        roll, pitch : float, rad
+            The body's roll and pitch (REP 103: pitch positive nose down). They turn every
+            beam and mount about the body centre (the mounts' heights differ from the
+            body's by millimetres, which is neglected): a body pitched up a ramp looks
+            along it.
+        """
         x0, y0, yaw0 = world.pose
         c0, s0 = math.cos(yaw0), math.sin(yaw0)
-        out = []
-        for m in self.mounts:
-            sx, sy = x0 + c0 * m.x - s0 * m.y, y0 + s0 * m.x + c0 * m.y
-            best = None
+        base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
+        level = roll == 0.0 and pitch == 0.0
+        # R = Ry(pitch)·Rx(roll), body axes turned by yaw afterwards.
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        rot = np.array(
+            [[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]], dtype=np.float64
+        )
+        starts, bearings, tilts, lengths, owner = [], [], [], [], []
+        for i, m in enumerate(self.mounts):
+            mx, my, mz = (m.x, m.y, 0.0) if level else tuple(rot @ np.array([m.x, m.y, 0.0]))
+            sx, sy = x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my
             n = m.rays if m.beam_width > 0 else 1
             for k in range(n):
                 off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
-                a = yaw0 + m.yaw + off
-                hit = world.raycast(
-                    (sx, sy), (sx + m.range_m * math.cos(a), sy + m.range_m * math.sin(a)), m.height
-                )
-                if hit is not None and (best is None or hit.distance < best.distance):
-                    best = hit
-            if best is None:
+                a, t = m.yaw + off, m.tilt
+                if not level:
+                    u = rot @ np.array(
+                        [math.cos(t) * math.cos(a), math.cos(t) * math.sin(a), -math.sin(t)]
+                    )
+                    a, t = math.atan2(u[1], u[0]), math.asin(max(-1.0, min(1.0, -u[2])))
+                starts.append((sx, sy, base + m.height + mz))
+                bearings.append(yaw0 + a)
+                tilts.append(t)
+                lengths.append(m.range_m)
+                owner.append(i)
+        hits = world.raycast_many(
+            np.array(starts), np.array(bearings), np.array(tilts), np.array(lengths)
+        )
+        own = np.array(owner)
+        out = []
+        for i, m in enumerate(self.mounts):
+            rows = np.flatnonzero(own == i)
+            j = rows[int(np.argmin(hits.distance[rows]))]
+            if hits.obstacle[j] == NOTHING:
                 reading = ProximityReading(m.range_m, math.nan, math.nan, NOTHING)
             else:
-                reading = ProximityReading(best.distance, best.x, best.y, best.obstacle)
+                x, y, z = hits.point[j]
+                d = float(min(hits.distance[j], m.range_m))
+                reading = ProximityReading(d, float(x), float(y), int(hits.obstacle[j]), float(z))
             if m.noise_std_m > 0 and self.rng is not None:
                 noisy = reading.distance + self.rng.normal(0.0, m.noise_std_m)
                 reading = reading._replace(distance=float(min(max(noisy, 0.0), m.range_m)))
             out.append(reading)
         return out
 
-    def distances(self, world: World) -> FloatArray:
-        """The readings' distances as an array ``(n_sensors,)``, metres."""
-        return np.array([r.distance for r in self.read(world)])
+    def distances(
+        self,
+        world: World,
+        height_offset_m: float = 0.0,
+        roll: float = 0.0,
+        pitch: float = 0.0,
+    ) -> FloatArray:
+        """The readings' distances as an array ``(n_sensors,)``, metres (see :meth:`read`)."""
+        return np.array([r.distance for r in self.read(world, height_offset_m, roll, pitch)])

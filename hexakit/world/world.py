@@ -17,6 +17,30 @@ gear joint tie the robot's dynamic body to it with bounded force and torque (the
 traction, μ·m·g). In free space the body follows the feet exactly; against an obstacle
 the joints cannot push through it, pymunk's contact solver holds the body back, and
 the feet slip. Every contact with an obstacle is recorded.
+
+Heights (the "2.5" of 2.5D). pymunk stays a 2D engine of the plane; the third
+dimension lives beside it, in world z (m, up, REP 103; z = 0 is the level of flat
+ground, the datum of the terrain and of every obstacle's ``z_min`` and ``height``):
+
+- **The ground** is the terrain (:mod:`~hexakit.world.terrain`) raised by every obstacle
+  low enough to stand on (:data:`STANDABLE_MAX_M`): :meth:`World.ground_height`. What a
+  foot may not enter is :meth:`World.foot_blocked`. Both are numpy over the obstacles'
+  footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries.
+- **The body** occupies a band of heights, world z (:meth:`World.set_robot_band`: the
+  body box and the upper legs, as the kinematics put them). Each obstacle's pymunk shape
+  carries the category bit :data:`BLOCKING_CATEGORY` while its z-range [z_min, height]
+  overlaps the band, and loses it when not; the robot's circle collides only with shapes
+  that carry it (its ``ShapeFilter`` mask), so an obstacle entirely below the band passes
+  under the body (the feet deal with it) and one entirely above passes over it. The arena
+  walls always carry the bit. The bits are recomputed only when the band moves by more
+  than :data:`BAND_TOLERANCE_M`; a shape that starts blocking while it overlaps the circle
+  (a crouched robot rising under a table) begins a pymunk contact at the next step, and is
+  recorded like any other. Until the band is first set, it is [0, ∞): every obstacle
+  blocks, as in a world without heights.
+- **The sensors' rays** are 3D (:meth:`World.raycast`, :meth:`World.raycast_many`): a
+  ray from a point at a height, along a bearing, tilted by a pitch, meets an obstacle
+  where its height is inside the obstacle's z-range, and the terrain where its height
+  falls to the ground's.
 """
 
 from __future__ import annotations
@@ -27,15 +51,41 @@ from typing import NamedTuple
 
 import numpy as np
 import pymunk
+from numpy.typing import ArrayLike, NDArray
 
+from hexakit.errors import InputError
 from hexakit.geometry import HexapodGeometry
 from hexakit.kinematics.body import neutral_feet
-from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon
+from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, Prisms
+from hexakit.world.terrain import FlatGround, Terrain
 
-ROBOT_CATEGORY = 0b01
-OBSTACLE_CATEGORY = 0b10
+FloatArray = NDArray[np.float64]
+
+ROBOT_CATEGORY = 0b001
+"""The robot circle's pymunk category bit."""
+OBSTACLE_CATEGORY = 0b010
+"""Every obstacle and arena wall carries this bit (what the sensors' rays may meet)."""
+BLOCKING_CATEGORY = 0b100
+"""Carried by the obstacles whose z-range overlaps the robot's band, and by the walls: the
+robot's circle collides only with these."""
 _ROBOT_TYPE, _OBSTACLE_TYPE = 1, 2
 ARENA_WALL = -1  # the obstacle index of the arena's walls
+NOTHING = -2  # the obstacle index of a ray that met nothing
+GROUND = -3  # the obstacle index of a ray that met the terrain
+
+STANDABLE_MAX_M = 0.03
+"""The highest obstacle top (m above the ground beside it) that counts as ground a foot
+stands on. 3 cm is the default swing height (``[gait] step_height_m``), so a swinging
+foot clears it and lands on it; with the feet 0.29 m apart across a tripod, one foot
+3 cm up tilts the support plane by atan(0.03 / 0.29) ≈ 6°, within what the body levels
+out. Anything taller is an obstacle a foot must not enter (:meth:`World.foot_blocked`)."""
+BAND_TOLERANCE_M = 0.001
+"""The robot's band is re-applied to pymunk only when an end moves by more than this (m)."""
+RAY_STEP_M = 0.01
+"""Along a ray over uneven terrain the ground is sampled this often (m, horizontally),
+then the crossing is refined by bisection to well under a millimetre; terrain detail
+finer than this may be stepped over (heightmap cells are at least 5 mm)."""
+_BISECTIONS = 30
 
 
 def robot_radius(geometry: HexapodGeometry, stride_margin_m: float = 0.02) -> float:
@@ -59,16 +109,29 @@ class Contact(NamedTuple):
 
 
 class RayHit(NamedTuple):
-    """The nearest obstacle along a ray."""
+    """The nearest obstacle or ground along a ray."""
 
     distance: float
-    """From the ray's start to the hit, m."""
+    """From the ray's start to the hit, along the ray (slant), m."""
     x: float
     """Hit point, world frame, m."""
     y: float
     """Hit point, world frame, m."""
     obstacle: int
-    """Index of the obstacle hit (ARENA_WALL for a wall)."""
+    """Index of the obstacle hit; ARENA_WALL (−1) for a wall, GROUND (−3) for the terrain."""
+    z: float = math.nan
+    """Hit point, world z, m."""
+
+
+class RayHits(NamedTuple):
+    """The answers of :meth:`World.raycast_many`, one row per ray."""
+
+    distance: FloatArray
+    """``(n,)`` m along each ray (slant) to its hit; its length when it met nothing."""
+    point: FloatArray
+    """``(n, 3)`` hit points, world frame, m; NaN where nothing was met."""
+    obstacle: NDArray[np.intp]
+    """``(n,)`` obstacle index, ARENA_WALL, GROUND, or NOTHING (−2)."""
 
 
 ARENA_WALL_HALF_M = 0.01
@@ -99,6 +162,8 @@ class World:
     arena : Arena, optional
     traction_coefficient : float
         μ of the feet on the ground: the joints pull with at most μ·m·g.
+    terrain : Terrain
+        The ground's height (:mod:`hexakit.world.terrain`), flat by default.
     """
 
     def __init__(
@@ -108,10 +173,12 @@ class World:
         start: tuple[float, float, float] = (0.0, 0.0, 0.0),
         arena: Arena | None = None,
         traction_coefficient: float = 0.8,
+        terrain: Terrain | None = None,
     ) -> None:
         self.geometry = geometry
         self.obstacles = tuple(obstacles)
         self.arena = arena
+        self.terrain: Terrain = FlatGround() if terrain is None else terrain
         self.radius = robot_radius(geometry)
         self.time_s = 0.0
         self.contacts: list[Contact] = []
@@ -123,10 +190,13 @@ class World:
         space.iterations = 20
         self.space = space
         self._obstacle_of: dict[pymunk.Shape, tuple[int, float]] = {}
+        self._shapes: list[pymunk.Shape] = []  # the obstacles' shapes, in obstacle order
         static = space.static_body
         for i, ob in enumerate(self.obstacles):
             shape = _shape_for(ob, static)
             self._add_obstacle(shape, i, ob.height)
+            self._shapes.append(shape)
+        walls: list[Box] = []
         if arena is not None:
             corners = [
                 (arena.x_min, arena.y_min),
@@ -138,6 +208,19 @@ class World:
                 # Walls are segments reaching ARENA_WALL_HALF_M each side of the edge.
                 wall = pymunk.Segment(static, a, b, ARENA_WALL_HALF_M)
                 self._add_obstacle(wall, ARENA_WALL, arena.height)
+                length = math.hypot(b[0] - a[0], b[1] - a[1]) + 2 * ARENA_WALL_HALF_M
+                yaw = math.atan2(b[1] - a[1], b[0] - a[0])
+                mid = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]))
+                walls.append(Box(*mid, length, 2 * ARENA_WALL_HALF_M, yaw, arena.height))
+        # The same obstacles as arrays: the feet's queries (obstacles only) and the rays'
+        # (obstacles and walls, the walls as boxes of the segments' thickness).
+        self._prisms = Prisms(self.obstacles)
+        self._ray_prisms = Prisms(
+            self.obstacles + tuple(walls),
+            tuple(range(len(self.obstacles))) + (ARENA_WALL,) * len(walls),
+        )
+        self._blocking = np.ones(len(self.obstacles), dtype=bool)
+        self.band: tuple[float, float] = (0.0, math.inf)
 
         mass = geometry.body_mass_kg
         body = pymunk.Body(mass, pymunk.moment_for_circle(mass, 0.0, self.radius))
@@ -147,7 +230,7 @@ class World:
         shape.friction = 0.3
         shape.elasticity = 0.0
         shape.collision_type = _ROBOT_TYPE
-        shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY)
+        shape.filter = pymunk.ShapeFilter(categories=ROBOT_CATEGORY, mask=BLOCKING_CATEGORY)
         space.add(body, shape)
         self.body, self.shape = body, shape
 
@@ -172,7 +255,7 @@ class World:
         shape.friction = 0.3
         shape.elasticity = 0.0
         shape.collision_type = _OBSTACLE_TYPE
-        shape.filter = pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY)
+        shape.filter = _OBSTACLE_FILTER[True]
         self.space.add(shape)
         self._obstacle_of[shape] = (index, height)
 
@@ -218,31 +301,248 @@ class World:
         self.space.step(dt)
         self.time_s += dt
 
+    def set_robot_band(self, z_low: float, z_high: float) -> None:
+        """The heights the robot's body and upper legs occupy now: world z, m, z_low ≤ z_high.
+
+        From now on the robot's circle collides (and contacts are recorded) only with the
+        arena walls and the obstacles whose z-range [z_min, height] overlaps
+        [z_low, z_high] (:func:`~hexakit.world.obstacles.overlaps_band`); an obstacle
+        entirely below passes under the body, one entirely above passes over it. The
+        pymunk filters are updated only when an end of the band has moved by more than
+        :data:`BAND_TOLERANCE_M` since they last were (and then only the shapes whose
+        answer changed). :attr:`band` is the band last applied.
+
+        Raises
+        ------
+        InputError
+            The ends are not finite numbers with z_low ≤ z_high (z_high may be ∞).
+        """
+        if not (math.isfinite(z_low) and not math.isnan(z_high) and z_low <= z_high):
+            raise InputError(
+                f"set_robot_band: need finite z_low <= z_high (m, world z), got {z_low!r}, "
+                f"{z_high!r}"
+            )
+        lo, hi = self.band
+        moved_high = abs(z_high - hi) > BAND_TOLERANCE_M if math.isfinite(hi) else z_high != hi
+        if abs(z_low - lo) <= BAND_TOLERANCE_M and not moved_high:
+            return
+        self.band = (float(z_low), float(z_high))
+        p = self._prisms
+        blocking = (p.z_min <= z_high) & (p.top >= z_low)
+        for i in np.flatnonzero(blocking != self._blocking):
+            self._shapes[i].filter = _OBSTACLE_FILTER[bool(blocking[i])]
+        self._blocking = blocking
+
+    @property
+    def blocking(self) -> NDArray[np.bool_]:
+        """``(n_obstacles,)``: True where an obstacle overlaps the robot's band (a copy)."""
+        return np.array(self._blocking, dtype=bool)
+
+    # ---------------------------------------------------------------- heights
+    def _standable(
+        self, pts: NDArray[np.intp], obs: NDArray[np.intp], ground: FloatArray
+    ) -> NDArray[np.bool_]:
+        """Which (point, obstacle) pairs are ground to stand on, over terrain ``ground``."""
+        p = self._prisms
+        return (p.z_min[obs] <= ground[pts]) & (p.top[obs] - ground[pts] <= STANDABLE_MAX_M)
+
+    def ground_height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
+        """The height a foot stands on at (x, y): world frame, m in, world z in m out.
+
+        The terrain's height, raised to the top of every *standable* obstacle whose
+        footprint holds the point: one whose bottom is at or below the terrain there
+        (nothing to get under) and whose top is at most :data:`STANDABLE_MAX_M` above it.
+        On flat ground: ``z_min == 0`` and ``height <= STANDABLE_MAX_M``. ``x`` and ``y``
+        broadcast; the result has their shape.
+        """
+        xa, ya = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
+        shape = xa.shape
+        fx, fy = xa.reshape(-1), ya.reshape(-1)
+        z = np.asarray(self.terrain.height_at(fx, fy), dtype=np.float64).reshape(-1).copy()
+        pts, obs = self._prisms.containing(fx, fy)
+        ok = self._standable(pts, obs, z)
+        np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
+        return np.asarray(z.reshape(shape))
+
+    def foot_blocked(self, points: ArrayLike) -> NDArray[np.bool_]:
+        """Where a foot may not be: ``points`` ``(..., 3)`` world frame, m → ``(...)`` bool.
+
+        True where a point is inside an obstacle's volume (inside its footprint, closed,
+        with z_min ≤ z < height) that is not standable ground there (see
+        :meth:`ground_height`): a foot must never land there, and a swinging foot that
+        is there has hit the obstacle. Standable obstacles are ground, not obstacles;
+        being below the ground itself is not "blocked" (that is the ground's business).
+        """
+        pa = np.asarray(points, dtype=np.float64)
+        if pa.shape[-1:] != (3,):
+            raise InputError(f"foot_blocked: points must have shape (..., 3), got {pa.shape}")
+        flat = pa.reshape(-1, 3)
+        out = np.zeros(len(flat), dtype=bool)
+        pts, obs = self._prisms.containing(flat[:, 0], flat[:, 1])
+        if len(pts):
+            ground = np.zeros(len(flat))
+            uniq = np.unique(pts)
+            ground[uniq] = self.terrain.height_at(flat[uniq, 0], flat[uniq, 1])
+            z = flat[pts, 2]
+            p = self._prisms
+            inside = (p.z_min[obs] <= z) & (z < p.top[obs]) & ~self._standable(pts, obs, ground)
+            out[pts[inside]] = True
+        return np.asarray(out.reshape(pa.shape[:-1]))
+
     # ---------------------------------------------------------------- queries
     def clearance(self, max_distance: float = 5.0) -> float:
-        """Distance (m) from the robot's circle to the nearest obstacle (negative: overlap).
+        """Distance (m) from the robot's circle to the nearest obstacle it can hit now
+        (one overlapping the band, or a wall; negative: overlap).
 
         ``inf`` when nothing is within ``max_distance`` of the circle.
         """
-        flt = pymunk.ShapeFilter(mask=OBSTACLE_CATEGORY)
+        flt = pymunk.ShapeFilter(mask=BLOCKING_CATEGORY)
         hit = self.space.point_query_nearest(self.body.position, max_distance + self.radius, flt)
         return math.inf if hit is None else float(hit.distance) - self.radius
 
     def raycast(
-        self, start: tuple[float, float], end: tuple[float, float], min_height: float
+        self, start: tuple[float, float, float], bearing: float, tilt: float, length: float
     ) -> RayHit | None:
-        """The nearest obstacle taller than ``min_height`` (m) on the segment start → end."""
-        flt = pymunk.ShapeFilter(mask=OBSTACLE_CATEGORY)
-        best: RayHit | None = None
-        length = math.hypot(end[0] - start[0], end[1] - start[1])
-        for info in self.space.segment_query(start, end, 0.0, flt):
-            index, height = self._obstacle_of[info.shape]
-            if height <= min_height:
-                continue
-            d = float(info.alpha) * length
-            if best is None or d < best.distance:
-                best = RayHit(d, float(info.point.x), float(info.point.y), index)
-        return best
+        """The nearest obstacle or ground along one 3D ray (None: nothing within ``length``).
+
+        ``start`` is (x, y, z), world frame, m; ``bearing`` the ray's direction in the
+        plane, rad, world frame (counter-clockwise from +x); ``tilt`` its pitch, rad,
+        positive down (|tilt| < 90°); ``length`` m along the ray. See :meth:`raycast_many`.
+        """
+        hits = self.raycast_many(
+            np.array([start], dtype=np.float64),
+            np.array([bearing]),
+            np.array([tilt]),
+            np.array([length]),
+        )
+        if hits.obstacle[0] == NOTHING:
+            return None
+        x, y, z = hits.point[0]
+        return RayHit(float(hits.distance[0]), float(x), float(y), int(hits.obstacle[0]), float(z))
+
+    def raycast_many(
+        self, start: FloatArray, bearing: FloatArray, tilt: FloatArray, length: FloatArray
+    ) -> RayHits:
+        """Many 3D rays at once: the first obstacle or ground each meets.
+
+        Parameters
+        ----------
+        start : (n, 3) ndarray, m, world frame
+            Where each ray starts (x, y, z).
+        bearing : (n,) ndarray, rad, world frame
+            Direction in the plane, counter-clockwise from +x.
+        tilt : (n,) ndarray, rad
+            Pitch of each ray, **positive down**, |tilt| < 90°: the ray's height after a
+            distance s along it is z − s·sin(tilt).
+        length : (n,) ndarray, m
+            How far along each ray to look (slant).
+
+        Notes
+        -----
+        A ray meets an obstacle (or an arena wall) at the first point inside the
+        obstacle's footprint where its height is inside the obstacle's z-range
+        [z_min, height]: the side face, or the top or the underside it dips or rises
+        through. A horizontal ray exactly at an obstacle's top grazes it and does not
+        meet it (the same rule as a foot: the volume is z_min ≤ z < height). It meets
+        the terrain where its height falls to the terrain's (exact on flat ground;
+        elsewhere sampled every :data:`RAY_STEP_M` and refined by bisection). Standable
+        obstacles are met as obstacles (their index), the terrain as GROUND. The nearest
+        is the answer.
+        """
+        start = np.asarray(start, dtype=np.float64).reshape(-1, 3)
+        n = len(start)
+        bearing = np.broadcast_to(np.asarray(bearing, np.float64), (n,))
+        tilt = np.broadcast_to(np.asarray(tilt, np.float64), (n,))
+        length = np.broadcast_to(np.asarray(length, np.float64), (n,))
+        if not (np.abs(tilt) < 0.5 * math.pi).all():
+            raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
+        cos_t, sin_t = np.cos(tilt), np.sin(tilt)
+        slope = sin_t / cos_t  # height lost per metre of horizontal travel
+        reach = length * cos_t  # horizontal length of each ray
+        direction = np.stack([np.cos(bearing), np.sin(bearing)], axis=-1)
+        z0 = start[:, 2]
+        best = np.full(n, np.inf)  # horizontal distance of the nearest hit
+        what = np.full(n, NOTHING, dtype=np.intp)
+
+        r, k, t_in, t_out = self._ray_prisms.ray_spans(start[:, :2], direction, reach)
+        if len(r):
+            p = self._ray_prisms
+            zr, sl = z0[r], slope[r]
+            lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
+            flat = sl == 0.0
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t_top = (zr - p.top[k]) / sl  # where the ray's height is the top
+                t_bottom = (zr - p.z_min[k]) / sl  # where it is the bottom
+            z_lo = np.where(flat, -np.inf, np.minimum(t_top, t_bottom))
+            z_hi = np.where(flat, np.inf, np.maximum(t_top, t_bottom))
+            level_inside = (p.z_min[k] <= zr) & (zr < p.top[k])
+            lo = np.maximum(lo, z_lo)
+            hi = np.minimum(hi, z_hi)
+            hit = (lo <= hi) & (~flat | level_inside)
+            r, k, lo = r[hit], k[hit], lo[hit]
+            order = np.lexsort((lo, r))  # by ray, nearest first
+            r, k, lo = r[order], k[order], lo[order]
+            first = np.ones(len(r), dtype=bool)
+            first[1:] = r[1:] != r[:-1]
+            best[r[first]] = lo[first]
+            what[r[first]] = p.labels[k[first]]
+
+        t_ground = self._ground_along(start, direction, slope, reach)
+        ground = t_ground < best
+        best = np.where(ground, t_ground, best)
+        what = np.where(ground, GROUND, what)
+
+        met = np.isfinite(best)
+        t = np.where(met, best, 0.0)
+        distance = np.where(met, t / cos_t, length)
+        point = np.where(
+            met[:, None],
+            np.column_stack([start[:, :2] + direction * t[:, None], z0 - t * slope]),
+            np.nan,
+        )
+        return RayHits(distance, point, what)
+
+    def _ground_along(
+        self, start: FloatArray, direction: FloatArray, slope: FloatArray, reach: FloatArray
+    ) -> FloatArray:
+        """Horizontal distance along each ray to where it meets the terrain (inf: never)."""
+        z0 = start[:, 2]
+        if isinstance(self.terrain, FlatGround):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = np.where(z0 <= 0.0, 0.0, np.where(slope > 0, z0 / slope, np.inf))
+            return np.where(t <= reach, t, np.inf)
+        steps = math.ceil(float(reach.max(initial=0.0)) / RAY_STEP_M) + 1
+        t = np.minimum(np.arange(steps + 1) * RAY_STEP_M, reach[:, None])  # (n, steps + 1)
+
+        def above(tt: FloatArray, rows: NDArray[np.intp]) -> FloatArray:
+            x = start[rows, 0, None] + direction[rows, 0, None] * tt
+            y = start[rows, 1, None] + direction[rows, 1, None] * tt
+            ground = np.asarray(self.terrain.height_at(x, y), dtype=np.float64)
+            return np.asarray(z0[rows, None] - slope[rows, None] * tt - ground)
+
+        rows = np.arange(len(start))
+        under = above(t, rows) <= 0.0
+        met = under.any(axis=1)
+        j = np.argmax(under, axis=1)
+        out = np.full(len(start), np.inf)
+        out[met & (j == 0)] = 0.0
+        refine = np.flatnonzero(met & (j > 0))
+        if len(refine):
+            a = t[refine, j[refine] - 1]
+            b = t[refine, j[refine]]
+            for _ in range(_BISECTIONS):
+                m = 0.5 * (a + b)
+                down = above(m[:, None], refine)[:, 0] <= 0.0
+                a, b = np.where(down, a, m), np.where(down, m, b)
+            out[refine] = b
+        return out
+
+
+_OBSTACLE_FILTER = {
+    True: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY | BLOCKING_CATEGORY),
+    False: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY),
+}
+"""An obstacle shape's filter while it overlaps the robot's band (True) and while not."""
 
 
 def _shape_for(ob: Obstacle, static: pymunk.Body) -> pymunk.Shape:

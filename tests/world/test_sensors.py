@@ -7,10 +7,21 @@ import math
 import numpy as np
 import pytest
 
-from hexakit.errors import InputError
+from hexakit.errors import InputError, ScenarioError
 from hexakit.geometry import phantomx
-from hexakit.world import Box, Circle, ProximitySensors, SensorMount, World, paper_layout
-from hexakit.world.sensors import NOTHING
+from hexakit.iwa.interface import PAPER_SENSORS
+from hexakit.world import (
+    Box,
+    Circle,
+    ProximitySensors,
+    Ramp,
+    SensorMount,
+    World,
+    paper_layout,
+    parse_scenario,
+)
+from hexakit.world.scenario import SensorOptions
+from hexakit.world.sensors import FRONT_LOW_TILT, GROUND, NOTHING, front_extras
 
 ROBOT = phantomx()
 LAYOUT = paper_layout(ROBOT)
@@ -81,3 +92,110 @@ def test_noise_is_seeded_and_bounded() -> None:
 def test_mount_validation() -> None:
     with pytest.raises(InputError, match="range_m must be > 0"):
         SensorMount("x", 0, 0, 0, range_m=0)
+
+
+# ------------------------------------------------------------------ heights and tilts
+def _extra() -> tuple[SensorMount, ...]:
+    return LAYOUT + front_extras(ROBOT)
+
+
+def test_the_extra_front_beams_and_their_ranges() -> None:
+    low, high, up = front_extras(ROBOT)
+    assert (low.name, high.name, up.name) == ("front_low", "front_high", "front_up")
+    assert low.tilt == pytest.approx(math.radians(10)) and up.tilt == pytest.approx(
+        -math.radians(15)
+    )
+    assert high.tilt == 0.0 and high.height == pytest.approx(0.20)
+    # front_low looks exactly as far as flat ground: beyond the IWA's Dmin + hysteresis
+    assert low.range_m == pytest.approx(0.10 / math.sin(math.radians(10)))
+    assert low.range_m > 0.45 + 0.08
+    assert all(
+        m.x == LAYOUT[0].x and m.beam_width == pytest.approx(math.radians(70))
+        for m in (low, high, up)
+    )
+    with pytest.raises(InputError, match="low_tilt"):
+        front_extras(ROBOT, low_tilt=-0.1)
+    with pytest.raises(InputError, match="tilt must be within"):
+        SensorMount("x", 0.0, 0.0, 0.0, tilt=math.radians(85))
+
+
+def test_on_flat_ground_front_low_reads_its_range_and_sees_the_ground() -> None:
+    readings = ProximitySensors(_extra()).read(World(ROBOT))
+    low = readings[7]
+    assert low.distance == pytest.approx(0.10 / math.sin(math.radians(10)), abs=1e-9)
+    assert low.z == pytest.approx(0.0, abs=1e-9)
+    assert all(r.obstacle == NOTHING for r in readings[:7] + readings[8:])
+
+
+def test_an_obstacle_below_every_horizontal_beam_is_seen_by_front_low() -> None:
+    bar = Box(0.7, 0.0, 0.05, 2.0, 0.0, 0.06)  # 6 cm: under the 0.10 m beams
+    readings = ProximitySensors(_extra()).read(World(ROBOT, (bar,)))
+    assert all(r.obstacle == NOTHING for i, r in enumerate(readings) if i != 7)
+    low = readings[7]
+    assert low.obstacle == 0
+    # the beam meets the bar's near face (x = 0.675) at height 0.10 − d·sin 10°
+    d = (0.675 - 0.12) / math.cos(math.radians(10))
+    assert low.distance == pytest.approx(d, abs=1e-9)
+    assert low.z == pytest.approx(0.10 - d * math.sin(math.radians(10)), abs=1e-9)
+    assert 0.0 < low.z < bar.height
+
+
+def test_an_overhang_is_seen_by_front_high_and_front_up_reads_its_underside() -> None:
+    # A table top from x = 0.25 on, 0.15–0.26 m (the robot partly under it already).
+    table = Box(0.75, 0.0, 1.0, 2.0, 0.0, 0.26, 0.15)
+    readings = ProximitySensors(_extra()).read(World(ROBOT, (table,)))
+    front, low, high, up = readings[0], readings[7], readings[8], readings[9]
+    assert front.obstacle == NOTHING and low.obstacle == GROUND
+    assert high.obstacle == 0 and high.distance == pytest.approx(0.25 - 0.12)
+    assert up.obstacle == 0 and up.z == pytest.approx(0.15)  # the underside: the room below
+    assert up.distance == pytest.approx(0.05 / math.sin(math.radians(15)))
+
+
+def test_a_ramp_ahead_is_read_by_the_level_beams_too() -> None:
+    ramp = Ramp(0.5, 1.5, 0.2)
+    readings = ProximitySensors(_extra()).read(World(ROBOT, terrain=ramp))
+    front = readings[0]
+    assert front.obstacle == GROUND
+    assert front.distance == pytest.approx(0.5 + 0.10 / 0.2 - 0.12, abs=1e-3)
+    assert readings[7].distance < readings[7].z + 0.10 / math.sin(math.radians(10))
+
+
+def test_beams_follow_the_body_height_and_pitch() -> None:
+    layout = (SensorMount("f", 0.12, 0.0, 0.0, 0.10, 3.0),)
+    box = Box(1.0, 0.0, 0.2, 2.0, 0.0, 0.3, 0.15)  # 0.15–0.30 m
+    world = World(ROBOT, (box,))
+    sensors = ProximitySensors(layout)
+    assert sensors.read(world)[0].obstacle == NOTHING  # 0.10 m: under it
+    raised = sensors.read(world, height_offset_m=0.1)[0]  # 0.20 m
+    assert raised.obstacle == 0 and raised.z == pytest.approx(0.2)
+    # nose down by 10°: the beam meets the ground 0.10 / tan 10° past the mount
+    nose_down = sensors.read(world, pitch=math.radians(10))[0]
+    z_mount = 0.10 - 0.12 * math.sin(math.radians(10))
+    assert nose_down.obstacle == GROUND
+    assert nose_down.distance == pytest.approx(z_mount / math.sin(math.radians(10)), abs=1e-9)
+    # rolled, the front beam stays level (it points along the roll axis)
+    assert sensors.read(world, roll=0.2)[0].obstacle == NOTHING
+
+
+def test_the_sensors_table_turns_the_extra_beams_on_and_checks_tilts() -> None:
+    base = 'name = "s"\nduration_s = 1.0\n[start]\nx = 0.0\ny = 0.0\n[goal]\nx = 3.0\ny = 0.0\n'
+    assert [m.name for m in parse_scenario(base).sensors.mounts(ROBOT)] == [m.name for m in LAYOUT]
+    on = parse_scenario(base + "[sensors]\nextra_front = true\nfront_low_tilt_deg = 20.0\n")
+    mounts = on.sensors.mounts(ROBOT)
+    assert [m.name for m in mounts][7:] == ["front_low", "front_high", "front_up"]
+    assert mounts[7].tilt == pytest.approx(math.radians(20))
+    assert SensorOptions().front_low_tilt == FRONT_LOW_TILT
+    with pytest.raises(ScenarioError, match=r"front_low_tilt_deg.*\(0, 80\] degrees, down"):
+        parse_scenario(base + "[sensors]\nfront_low_tilt_deg = -5.0\n")
+    with pytest.raises(ScenarioError, match=r"front_up_tilt_deg.*\[-80, 0\) degrees, up"):
+        parse_scenario(base + "[sensors]\nfront_up_tilt_deg = 5.0\n")
+    with pytest.raises(ScenarioError, match="front_up_tilt_deg"):
+        parse_scenario(base + "[sensors]\nfront_up_tilt_deg = -95.0\n")
+
+
+def test_sensor_info_carries_height_and_tilt_with_defaults() -> None:
+    info = PAPER_SENSORS[0]
+    assert (info.height_m, info.tilt_rad) == (0.10, 0.0)
+    tilted = info._replace(name="front_low", tilt_rad=math.radians(10))
+    d = 0.4
+    assert tilted.height_m - d * math.sin(tilted.tilt_rad) == pytest.approx(0.0305, abs=1e-4)
