@@ -28,11 +28,14 @@ from hexakit.plots.common import (
     draw_goal,
     draw_obstacles,
     draw_prisms,
+    draw_terrain_2d,
+    draw_terrain_3d,
     obstacles_near,
     robot_circle,
     save,
     sensor_mounts,
     sensor_rays,
+    sensor_rays_3d,
 )
 from hexakit.sim import SimLog
 from hexakit.world import Arena, Scenario, robot_radius
@@ -121,6 +124,8 @@ class AnimationFrames:
             x, y = np.concatenate(xs), np.concatenate(ys)
             ax.set_xlim(x.min() - pad, x.max() + pad)
             ax.set_ylim(y.min() - pad, y.max() + pad)
+            # the ground's height shaded under everything (nothing for flat ground)
+            draw_terrain_2d(ax, scenario.terrain, (*ax.get_xlim(), *ax.get_ylim()))
         self.title = ax.set_title("")
         self.dynamic: list[Any] = []
 
@@ -196,15 +201,20 @@ class AnimationFrames:
         log, geo, ax, dynamic = self.log, self.geometry, self.ax, self.dynamic
         near = obstacles_near(self.scenario.obstacles, (pose[0], pose[1]), 1.2)
         dynamic.extend(draw_prisms(ax, near))
+        terrain = self.scenario.terrain
+        window = (pose[0] - 1.0, pose[0] + 1.0, pose[1] - 1.0, pose[1] + 1.0)
+        dynamic.extend(draw_terrain_3d(ax, terrain, window))
         pts = robot_points(log.joint_angle[k], geo, pose)
         for leg in pts:
             dynamic.extend(ax.plot(leg[:, 0], leg[:, 1], leg[:, 2], color="tab:blue"))
         ring = pts[[0, 1, 2, 3, 4, 5, 0], 0]
         dynamic.extend(ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color="k"))
-        for seg, col, m in zip(rays, colour, self.mounts, strict=True):
-            dynamic.extend(ax.plot(seg[:, 0], seg[:, 1], [m.height] * 2, color=col))
+        beams = sensor_rays_3d(self.mounts, pose, log.readings[k], geo.standing_height)
+        for seg, col in zip(beams, colour, strict=True):
+            dynamic.extend(ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], color=col))
         path = log.pose[: k + 1]
-        dynamic.extend(ax.plot(path[:, 0], path[:, 1], 0.0 * path[:, 0], "b-", lw=1))
+        ground = terrain.height_at(path[:, 0], path[:, 1])  # the track drawn on the ground
+        dynamic.extend(ax.plot(path[:, 0], path[:, 1], ground, "b-", lw=1))
         # 3D axes do not clip: the ground drawings are cut to the window by hand.
         x0, x1, y0, y1 = pose[0] - 1.0, pose[0] + 1.0, pose[1] - 1.0, pose[1] + 1.0
         a = np.linspace(0.0, 2.0 * math.pi, 49)
@@ -216,8 +226,9 @@ class AnimationFrames:
             x, y = cx + r * np.cos(a), cy + r * np.sin(a)
             inside = (x >= x0) & (x <= x1) & (y >= y0) & (y <= y1)
             if inside.any():
+                ground = terrain.height_at(x, y)
                 x, y = np.where(inside, x, np.nan), np.where(inside, y, np.nan)
-                dynamic.extend(ax.plot(x, y, 0.0 * a, lw=1.2, gid=gid, **style))
+                dynamic.extend(ax.plot(x, y, ground, lw=1.2, gid=gid, **style))
         arena = self.scenario.arena
         if arena is not None:
             for seg in _clipped_walls(arena, (x0, x1, y0, y1)):

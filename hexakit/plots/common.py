@@ -30,10 +30,14 @@ from hexakit.geometry import HexapodGeometry
 from hexakit.iwa import IWAParams
 from hexakit.world.obstacles import Obstacle
 from hexakit.world.scenario import GaitOptions, Scenario, parse_scenario
-from hexakit.world.sensors import SensorMount
+from hexakit.world.sensors import SensorMount, beam_rays
+from hexakit.world.terrain import FlatGround, Terrain
 from hexakit.world.world import Arena
 
 FloatArray = NDArray[np.float64]
+
+#: The ground's colours (low to high) in the 3D view and the top views.
+TERRAIN_CMAP = "YlOrBr"
 
 #: The paper's colours: joints (Fig. 10-11) and feet (Fig. 12).
 JOINT_COLOURS = ("red", "blue", "green")  # coxa, femur, tibia
@@ -96,7 +100,8 @@ def centre_marker_size(n_obstacles: int) -> float:
 
 def draw_obstacles(ax: Axes, obstacles: tuple[Obstacle, ...], centres: bool = True) -> None:
     """Obstacle outlines (grey, one collection) and, as the paper's Fig. 9 does, their
-    centres as asterisks (one line, sized by :func:`centre_marker_size`)."""
+    centres as asterisks (one line, sized by :func:`centre_marker_size`). Obstacles that
+    start above the ground (``z_min > 0``, an overhang) are hatched as well."""
     if not obstacles:
         return
     ax.add_collection(
@@ -110,6 +115,20 @@ def draw_obstacles(ax: Axes, obstacles: tuple[Obstacle, ...], centres: bool = Tr
             gid="obstacles",
         )
     )
+    floating = [ob.outline() for ob in obstacles if ob.z_min > 0.0]
+    if floating:  # a table top or a beam to pass under: hatched over its outline
+        ax.add_collection(
+            PolyCollection(
+                floating,
+                facecolors="none",
+                edgecolors="0.45",
+                hatch="//",
+                linewidths=0.0,
+                zorder=1,
+                label="overhang (z_min > 0)",
+                gid="overhangs",
+            )
+        )
     ax.autoscale_view()
     if centres:
         c = np.array([ob.centre for ob in obstacles], dtype=np.float64)
@@ -286,32 +305,120 @@ def draw_robot_top(
 def sensor_rays(
     mounts: tuple[SensorMount, ...], pose: FloatArray, readings: FloatArray
 ) -> FloatArray:
-    """Segments ``(n, 2, 2)`` from each sensor to its reading along the beam's centre."""
+    """Segments ``(n, 2, 2)`` from each sensor to its reading along the beam's centre, seen
+    from above (a tilted beam's reading d reaches d·cos(tilt) across the ground)."""
     c, s = math.cos(pose[5]), math.sin(pose[5])
     out = np.empty((len(mounts), 2, 2))
     for k, (m, d) in enumerate(zip(mounts, readings, strict=True)):
         sx, sy = pose[0] + c * m.x - s * m.y, pose[1] + s * m.x + c * m.y
         a = pose[5] + m.yaw
-        out[k] = [[sx, sy], [sx + d * math.cos(a), sy + d * math.sin(a)]]
+        h = d * math.cos(m.tilt) if m.tilt else d
+        out[k] = [[sx, sy], [sx + h * math.cos(a), sy + h * math.sin(a)]]
     return out
 
 
 def draw_prisms(ax: Any, obstacles: tuple[Obstacle, ...]) -> list[Poly3DCollection]:
-    """Obstacles as extruded prisms on a 3D axes (the 2.5D world); returns the prisms."""
+    """Obstacles as extruded prisms on a 3D axes (the 2.5D world), each from its bottom
+    ``z_min`` to its top ``height`` (m): a table top floats over the ground. Obstacles
+    that start above the ground are drawn lighter, so the room under them shows.
+    Returns the prisms."""
     out = []
     for ob in obstacles:
         base = ob.outline() if not hasattr(ob, "radius") else ob.outline(24)  # type: ignore[call-arg]
-        h = ob.height
-        bottom = [(x, y, 0.0) for x, y in base]
+        z0, h = ob.z_min, ob.height
+        bottom = [(x, y, z0) for x, y in base]
         top = [(x, y, h) for x, y in base]
         faces = [top, bottom]
         for i in range(len(base)):
             j = (i + 1) % len(base)
             faces.append([bottom[i], bottom[j], top[j], top[i]])
-        prism = Poly3DCollection(faces, facecolor="0.75", edgecolor="0.4", lw=0.3, alpha=0.9)
+        face, alpha = ("0.75", 0.9) if z0 == 0.0 else ("0.88", 0.75)
+        prism = Poly3DCollection(faces, facecolor=face, edgecolor="0.4", lw=0.3, alpha=alpha)
         ax.add_collection3d(prism)
         out.append(prism)
     return out
+
+
+def terrain_grid(
+    terrain: Terrain, window: tuple[float, float, float, float], n: int = 41
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The terrain sampled on an ``n`` × ``n`` grid over ``window`` (x0, x1, y0, y1), m:
+    (X, Y, Z), each ``(n, n)``, world frame, metres."""
+    x0, x1, y0, y1 = window
+    X, Y = np.meshgrid(np.linspace(x0, x1, n), np.linspace(y0, y1, n))
+    return X, Y, np.asarray(terrain.height_at(X, Y), dtype=np.float64)
+
+
+def draw_terrain_3d(
+    ax: Any, terrain: Terrain, window: tuple[float, float, float, float], n: int = 41
+) -> list[Any]:
+    """The ground as a shaded surface over ``window`` (x0, x1, y0, y1, m) of a 3D axes;
+    nothing for flat ground (the axes' floor is the ground). Returns the artists."""
+    if isinstance(terrain, FlatGround):
+        return []
+    X, Y, Z = terrain_grid(terrain, window, n)
+    surface = ax.plot_surface(
+        X,
+        Y,
+        Z,
+        cmap=TERRAIN_CMAP,
+        vmin=min(float(Z.min()), 0.0),
+        vmax=max(float(Z.max()), 0.01),
+        edgecolor="none",
+        linewidth=0,
+        antialiased=False,
+        alpha=0.5,
+        gid="terrain",
+    )
+    return [surface]
+
+
+def draw_terrain_2d(
+    ax: Axes, terrain: Terrain, window: tuple[float, float, float, float], n: int = 200
+) -> Any:
+    """The ground's height as a shaded map under a top view (``window``: x0, x1, y0, y1,
+    m), with a colour bar in metres; None for flat ground. Returns the image."""
+    if isinstance(terrain, FlatGround):
+        return None
+    _, _, Z = terrain_grid(terrain, window, n)
+    image = ax.imshow(
+        Z,
+        origin="lower",
+        extent=window,
+        cmap=TERRAIN_CMAP,
+        interpolation="bilinear",
+        alpha=0.6,
+        zorder=0,
+        aspect="auto",
+        gid="terrain",
+    )
+    ax.figure.colorbar(image, ax=ax, shrink=0.7, label="ground height [m]")
+    return image
+
+
+def sensor_rays_3d(
+    mounts: tuple[SensorMount, ...],
+    pose: FloatArray,
+    readings: FloatArray,
+    standing_height_m: float,
+) -> FloatArray:
+    """Segments ``(n, 2, 3)`` (world frame, m) from each sensor along its beam's centre to
+    its reading, at the beam's height and tilt (:func:`~hexakit.world.sensors.beam_rays`).
+
+    ``pose`` is the log's (x, y, z, roll, pitch, yaw); the beams start at
+    z − ``standing_height_m`` + each mount's height, turned by the roll and pitch.
+    """
+    x, y, z, roll, pitch, yaw = (float(v) for v in pose[:6])
+    rays = beam_rays(mounts, (x, y, yaw), z - standing_height_m, roll, pitch, centre_only=True)
+    d = np.asarray(readings, dtype=np.float64)
+    u = np.column_stack(
+        [
+            np.cos(rays.tilt) * np.cos(rays.bearing),
+            np.cos(rays.tilt) * np.sin(rays.bearing),
+            -np.sin(rays.tilt),
+        ]
+    )
+    return np.stack([rays.start, rays.start + d[:, None] * u], axis=1)
 
 
 def obstacles_near(

@@ -37,6 +37,7 @@ from hexakit.plots.common import (
     draw_goal,
     draw_obstacles,
     draw_prisms,
+    draw_terrain_3d,
     first_avoidance,
     iwa_params_for,
     obstacles_near,
@@ -44,7 +45,7 @@ from hexakit.plots.common import (
     robot_circle,
     save,
     sensor_mounts,
-    sensor_rays,
+    sensor_rays_3d,
 )
 from hexakit.plots.mapping import map_snapshots
 from hexakit.sim import SimLog, Simulation, controller_for, metrics
@@ -102,16 +103,11 @@ def fig8_scenes_3d(runs: dict[str, Run], geometry: HexapodGeometry | None = None
                 ax.plot(*np.stack([a, b]).T, color="tab:blue", lw=1.2, gid="leg segment")
             ax.scatter(*leg[-1], color="k", s=6)
         mounts = sensor_mounts(run.scenario, geo)
-        for seg, m in zip(sensor_rays(mounts, pose, log.readings[k]), mounts, strict=True):
-            ax.plot(
-                seg[:, 0],
-                seg[:, 1],
-                [m.height, m.height],
-                color="tab:red",
-                lw=0.8,
-                gid="sensor ray",
-            )
+        beams = sensor_rays_3d(mounts, pose, log.readings[k], geo.standing_height)
+        for seg in beams:  # at each beam's height and tilt
+            ax.plot(seg[:, 0], seg[:, 1], seg[:, 2], color="tab:red", lw=0.8, gid="sensor ray")
         x, y = pose[:2]
+        draw_terrain_3d(ax, run.scenario.terrain, (x - 1.0, x + 1.0, y - 1.0, y + 1.0))
         ax.set(
             xlim=(x - 1.0, x + 1.0),
             ylim=(y - 1.0, y + 1.0),

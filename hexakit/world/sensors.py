@@ -65,9 +65,11 @@ __all__ = [
     "FRONT_UP_TILT",
     "GROUND",
     "NOTHING",
+    "BeamRays",
     "ProximityReading",
     "ProximitySensors",
     "SensorMount",
+    "beam_rays",
     "front_extras",
     "paper_layout",
 ]
@@ -254,6 +256,70 @@ def front_extras(
     )
 
 
+class BeamRays(NamedTuple):
+    """Every ray of a set of beams, in the world (:func:`beam_rays`)."""
+
+    start: FloatArray
+    """``(n, 3)`` where each ray starts, world frame, m."""
+    bearing: FloatArray
+    """``(n,)`` direction in the plane, rad, world frame."""
+    tilt: FloatArray
+    """``(n,)`` pitch, rad, positive down."""
+    length: FloatArray
+    """``(n,)`` m along the ray: its beam's range."""
+    owner: NDArray[np.intp]
+    """``(n,)`` the index of the beam (mount) each ray belongs to."""
+
+
+def beam_rays(
+    mounts: tuple[SensorMount, ...],
+    pose: tuple[float, float, float],
+    base_z: float,
+    roll: float = 0.0,
+    pitch: float = 0.0,
+    centre_only: bool = False,
+) -> BeamRays:
+    """The rays of ``mounts`` on a body at ``pose`` (x, y, yaw: m, m, rad, world frame).
+
+    A mount's beam starts at world z ``base_z + height`` (``base_z``: the ground under
+    the body plus how far the body stands above its nominal height). ``roll`` and
+    ``pitch`` (rad, REP 103: pitch positive nose down) turn the mounts and the beams
+    about the body centre: R = Rz(yaw)·Ry(pitch)·Rx(roll). ``centre_only`` gives one ray
+    per beam, along its centre (for drawing). The one home of the beams' geometry: the
+    sensors read along these rays and the plots draw them.
+    """
+    x0, y0, yaw0 = pose
+    c0, s0 = math.cos(yaw0), math.sin(yaw0)
+    level = roll == 0.0 and pitch == 0.0
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    rot = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+    starts, bearings, tilts, lengths, owner = [], [], [], [], []
+    for i, m in enumerate(mounts):
+        mx, my, mz = (m.x, m.y, 0.0) if level else tuple(rot @ np.array([m.x, m.y, 0.0]))
+        sx, sy = x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my
+        n = 1 if centre_only or m.beam_width == 0 else m.rays
+        for k in range(n):
+            off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
+            a, t = m.yaw + off, m.tilt
+            if not level:
+                u = rot @ np.array(
+                    [math.cos(t) * math.cos(a), math.cos(t) * math.sin(a), -math.sin(t)]
+                )
+                a, t = math.atan2(u[1], u[0]), math.asin(max(-1.0, min(1.0, -u[2])))
+            starts.append((sx, sy, base_z + m.height + mz))
+            bearings.append(yaw0 + a)
+            tilts.append(t)
+            lengths.append(m.range_m)
+            owner.append(i)
+    return BeamRays(
+        np.array(starts, dtype=np.float64).reshape(-1, 3),
+        np.array(bearings, dtype=np.float64),
+        np.array(tilts, dtype=np.float64),
+        np.array(lengths, dtype=np.float64),
+        np.array(owner, dtype=np.intp),
+    )
+
+
 class ProximitySensors:
     """A set of mounted sensors reading a :class:`~hexakit.world.world.World`.
 
@@ -295,36 +361,10 @@ class ProximitySensors:
             along it.
         """
         x0, y0, yaw0 = world.pose
-        c0, s0 = math.cos(yaw0), math.sin(yaw0)
         base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
-        level = roll == 0.0 and pitch == 0.0
-        # R = Ry(pitch)·Rx(roll), body axes turned by yaw afterwards.
-        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-        rot = np.array(
-            [[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]], dtype=np.float64
-        )
-        starts, bearings, tilts, lengths, owner = [], [], [], [], []
-        for i, m in enumerate(self.mounts):
-            mx, my, mz = (m.x, m.y, 0.0) if level else tuple(rot @ np.array([m.x, m.y, 0.0]))
-            sx, sy = x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my
-            n = m.rays if m.beam_width > 0 else 1
-            for k in range(n):
-                off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
-                a, t = m.yaw + off, m.tilt
-                if not level:
-                    u = rot @ np.array(
-                        [math.cos(t) * math.cos(a), math.cos(t) * math.sin(a), -math.sin(t)]
-                    )
-                    a, t = math.atan2(u[1], u[0]), math.asin(max(-1.0, min(1.0, -u[2])))
-                starts.append((sx, sy, base + m.height + mz))
-                bearings.append(yaw0 + a)
-                tilts.append(t)
-                lengths.append(m.range_m)
-                owner.append(i)
-        hits = world.raycast_many(
-            np.array(starts), np.array(bearings), np.array(tilts), np.array(lengths)
-        )
-        own = np.array(owner)
+        rays = beam_rays(self.mounts, (x0, y0, yaw0), base, roll, pitch)
+        hits = world.raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
+        own = rays.owner
         out = []
         for i, m in enumerate(self.mounts):
             rows = np.flatnonzero(own == i)
