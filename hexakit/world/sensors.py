@@ -66,12 +66,15 @@ __all__ = [
     "GROUND",
     "NOTHING",
     "BeamRays",
+    "BodyRays",
     "ProximityReading",
     "ProximitySensors",
     "SensorMount",
     "beam_rays",
+    "body_rays",
     "front_extras",
     "paper_layout",
+    "world_rays",
 ]
 
 FRONT_LOW_TILT = math.radians(10.0)
@@ -271,6 +274,77 @@ class BeamRays(NamedTuple):
     """``(n,)`` the index of the beam (mount) each ray belongs to."""
 
 
+class BodyRays(NamedTuple):
+    """Every ray of a set of beams in the body frame (:func:`body_rays`), one row a ray."""
+
+    x: FloatArray
+    """``(n,)`` mount x, m, body frame."""
+    y: FloatArray
+    """``(n,)`` mount y, m, body frame."""
+    height: FloatArray
+    """``(n,)`` mount height, m (see :class:`SensorMount`)."""
+    yaw: FloatArray
+    """``(n,)`` the beam centre's yaw, rad, body frame."""
+    offset: FloatArray
+    """``(n,)`` the ray's yaw from the beam's centre, rad."""
+    tilt: FloatArray
+    """``(n,)`` pitch, rad, positive down."""
+    length: FloatArray
+    """``(n,)`` range, m."""
+    owner: NDArray[np.intp]
+    """``(n,)`` the index of the mount each ray belongs to (rays of a mount are together)."""
+
+
+def body_rays(mounts: tuple[SensorMount, ...], centre_only: bool = False) -> BodyRays:
+    """The rays of ``mounts`` in the body frame: each beam's ``rays`` spread evenly over
+    its ``beam_width`` (one ray along the centre when the width is 0 or ``centre_only``)."""
+    rows = []
+    for i, m in enumerate(mounts):
+        n = 1 if centre_only or m.beam_width == 0 else m.rays
+        for k in range(n):
+            off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
+            rows.append((m.x, m.y, m.height, m.yaw, off, m.tilt, m.range_m, i))
+    t = np.array(rows, dtype=np.float64).reshape(-1, 8)
+    c = [t[:, j].copy() for j in range(7)]
+    return BodyRays(c[0], c[1], c[2], c[3], c[4], c[5], c[6], t[:, 7].astype(np.intp))
+
+
+def world_rays(
+    body: BodyRays,
+    pose: tuple[float, float, float],
+    base_z: float,
+    roll: float = 0.0,
+    pitch: float = 0.0,
+) -> BeamRays:
+    """Body-frame rays (:func:`body_rays`) on a body at ``pose`` (x, y, yaw: m, m, rad,
+    world frame), in the world.
+
+    A mount's beam starts at world z ``base_z + height`` (``base_z``: the ground under
+    the body plus how far the body stands above its nominal height). ``roll`` and
+    ``pitch`` (rad, REP 103: pitch positive nose down) turn the mounts and the beams
+    about the body centre: R = Rz(yaw)·Ry(pitch)·Rx(roll). The one home of the beams'
+    geometry: the sensors read along these rays and the plots draw them.
+    """
+    x0, y0, yaw0 = pose
+    c0, s0 = math.cos(yaw0), math.sin(yaw0)
+    if roll == 0.0 and pitch == 0.0:
+        mx, my, mz = body.x, body.y, np.zeros(len(body.x))
+        bearing = yaw0 + body.yaw + body.offset
+        tilt = body.tilt
+    else:
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        rot = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+        mx, my, mz = rot @ np.stack([body.x, body.y, np.zeros(len(body.x))])
+        a, t = body.yaw + body.offset, body.tilt
+        u = rot @ np.stack([np.cos(t) * np.cos(a), np.cos(t) * np.sin(a), -np.sin(t)])
+        bearing = yaw0 + np.arctan2(u[1], u[0])
+        tilt = np.arcsin(np.clip(-u[2], -1.0, 1.0))
+    start = np.column_stack(
+        [x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my, base_z + body.height + mz]
+    )
+    return BeamRays(start, np.asarray(bearing), np.asarray(tilt), body.length, body.owner)
+
+
 def beam_rays(
     mounts: tuple[SensorMount, ...],
     pose: tuple[float, float, float],
@@ -279,45 +353,9 @@ def beam_rays(
     pitch: float = 0.0,
     centre_only: bool = False,
 ) -> BeamRays:
-    """The rays of ``mounts`` on a body at ``pose`` (x, y, yaw: m, m, rad, world frame).
-
-    A mount's beam starts at world z ``base_z + height`` (``base_z``: the ground under
-    the body plus how far the body stands above its nominal height). ``roll`` and
-    ``pitch`` (rad, REP 103: pitch positive nose down) turn the mounts and the beams
-    about the body centre: R = Rz(yaw)·Ry(pitch)·Rx(roll). ``centre_only`` gives one ray
-    per beam, along its centre (for drawing). The one home of the beams' geometry: the
-    sensors read along these rays and the plots draw them.
-    """
-    x0, y0, yaw0 = pose
-    c0, s0 = math.cos(yaw0), math.sin(yaw0)
-    level = roll == 0.0 and pitch == 0.0
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    rot = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
-    starts, bearings, tilts, lengths, owner = [], [], [], [], []
-    for i, m in enumerate(mounts):
-        mx, my, mz = (m.x, m.y, 0.0) if level else tuple(rot @ np.array([m.x, m.y, 0.0]))
-        sx, sy = x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my
-        n = 1 if centre_only or m.beam_width == 0 else m.rays
-        for k in range(n):
-            off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
-            a, t = m.yaw + off, m.tilt
-            if not level:
-                u = rot @ np.array(
-                    [math.cos(t) * math.cos(a), math.cos(t) * math.sin(a), -math.sin(t)]
-                )
-                a, t = math.atan2(u[1], u[0]), math.asin(max(-1.0, min(1.0, -u[2])))
-            starts.append((sx, sy, base_z + m.height + mz))
-            bearings.append(yaw0 + a)
-            tilts.append(t)
-            lengths.append(m.range_m)
-            owner.append(i)
-    return BeamRays(
-        np.array(starts, dtype=np.float64).reshape(-1, 3),
-        np.array(bearings, dtype=np.float64),
-        np.array(tilts, dtype=np.float64),
-        np.array(lengths, dtype=np.float64),
-        np.array(owner, dtype=np.intp),
-    )
+    """The rays of ``mounts`` on a body at ``pose``, in the world: :func:`world_rays` of
+    :func:`body_rays` (``centre_only``: one ray per beam, along its centre, for drawing)."""
+    return world_rays(body_rays(mounts, centre_only), pose, base_z, roll, pitch)
 
 
 class ProximitySensors:
@@ -338,6 +376,10 @@ class ProximitySensors:
         self.mounts = tuple(mounts)
         self.names = tuple(s.name for s in mounts)
         self.rng = rng
+        self._body_rays = body_rays(self.mounts)
+        counts = np.bincount(self._body_rays.owner, minlength=len(self.mounts))
+        ends = np.cumsum(counts)
+        self._slices = [slice(int(e - c), int(e)) for c, e in zip(counts, ends, strict=True)]
 
     def read(
         self,
@@ -362,13 +404,11 @@ class ProximitySensors:
         """
         x0, y0, yaw0 = world.pose
         base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
-        rays = beam_rays(self.mounts, (x0, y0, yaw0), base, roll, pitch)
+        rays = world_rays(self._body_rays, (x0, y0, yaw0), base, roll, pitch)
         hits = world.raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
-        own = rays.owner
         out = []
-        for i, m in enumerate(self.mounts):
-            rows = np.flatnonzero(own == i)
-            j = rows[int(np.argmin(hits.distance[rows]))]
+        for m, rows in zip(self.mounts, self._slices, strict=True):
+            j = rows.start + int(np.argmin(hits.distance[rows]))
             if hits.obstacle[j] == NOTHING:
                 reading = ProximityReading(m.range_m, math.nan, math.nan, NOTHING)
             else:

@@ -76,9 +76,10 @@ GROUND = -3  # the obstacle index of a ray that met the terrain
 STANDABLE_MAX_M = 0.03
 """The highest obstacle top (m above the ground beside it) that counts as ground a foot
 stands on. 3 cm is the default swing height (``[gait] step_height_m``), so a swinging
-foot clears it and lands on it; with the feet 0.29 m apart across a tripod, one foot
-3 cm up tilts the support plane by atan(0.03 / 0.29) ≈ 6°, within what the body levels
-out. Anything taller is an obstacle a foot must not enter (:meth:`World.foot_blocked`)."""
+foot clears it and lands on it; a tripod's feet stand 0.35–0.36 m from the opposite side
+of their triangle (PhantomX, neutral stance), so one foot 3 cm up tilts the support plane
+by about 5°, within what the body levels out. Anything taller is an obstacle a foot must not
+enter (:meth:`World.foot_blocked`)."""
 BAND_TOLERANCE_M = 0.001
 """The robot's band is re-applied to pymunk only when an end moves by more than this (m)."""
 RAY_STEP_M = 0.01
@@ -189,12 +190,12 @@ class World:
         space.collision_slop = 0.0005  # metres
         space.iterations = 20
         self.space = space
-        self._obstacle_of: dict[pymunk.Shape, tuple[int, float]] = {}
+        self._obstacle_of: dict[pymunk.Shape, tuple[int, float, float]] = {}  # index, z-range
         self._shapes: list[pymunk.Shape] = []  # the obstacles' shapes, in obstacle order
         static = space.static_body
         for i, ob in enumerate(self.obstacles):
             shape = _shape_for(ob, static)
-            self._add_obstacle(shape, i, ob.height)
+            self._add_obstacle(shape, i, ob.z_min, ob.height)
             self._shapes.append(shape)
         walls: list[Box] = []
         if arena is not None:
@@ -207,7 +208,7 @@ class World:
             for a, b in zip(corners, corners[1:] + corners[:1], strict=True):
                 # Walls are segments reaching ARENA_WALL_HALF_M each side of the edge.
                 wall = pymunk.Segment(static, a, b, ARENA_WALL_HALF_M)
-                self._add_obstacle(wall, ARENA_WALL, arena.height)
+                self._add_obstacle(wall, ARENA_WALL, 0.0, arena.height)
                 length = math.hypot(b[0] - a[0], b[1] - a[1]) + 2 * ARENA_WALL_HALF_M
                 yaw = math.atan2(b[1] - a[1], b[0] - a[0])
                 mid = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]))
@@ -251,18 +252,18 @@ class World:
             _ROBOT_TYPE, _OBSTACLE_TYPE, begin=self._begin, post_solve=self._post_solve
         )
 
-    def _add_obstacle(self, shape: pymunk.Shape, index: int, height: float) -> None:
+    def _add_obstacle(self, shape: pymunk.Shape, index: int, z_min: float, height: float) -> None:
         shape.friction = 0.3
         shape.elasticity = 0.0
         shape.collision_type = _OBSTACLE_TYPE
         shape.filter = _OBSTACLE_FILTER[True]
         self.space.add(shape)
-        self._obstacle_of[shape] = (index, height)
+        self._obstacle_of[shape] = (index, z_min, height)
 
     def _other(self, arbiter: pymunk.Arbiter) -> int:
         a, b = arbiter.shapes
         other = b if a is self.shape else a
-        return self._obstacle_of.get(other, (ARENA_WALL, 0.0))[0]
+        return self._obstacle_of.get(other, (ARENA_WALL, 0.0, 0.0))[0]
 
     def _begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         points = arbiter.contact_point_set.points
@@ -463,8 +464,13 @@ class World:
         z0 = start[:, 2]
         best = np.full(n, np.inf)  # horizontal distance of the nearest hit
         what = np.full(n, NOTHING, dtype=np.intp)
+        hit_xy = np.full((n, 2), np.nan)
 
-        r, k, t_in, t_out = self._ray_prisms.ray_spans(start[:, :2], direction, reach)
+        exact = self._level_rays(start, bearing, tilt, length, best, what, hit_xy)
+        r, k, t_in, t_out = self._ray_prisms.ray_spans(
+            start[exact, :2], direction[exact], reach[exact]
+        )
+        r = exact[r]  # back to the indices of all rays
         if len(r):
             p = self._ray_prisms
             zr, sl = z0[r], slope[r]
@@ -487,7 +493,10 @@ class World:
             best[r[first]] = lo[first]
             what[r[first]] = p.labels[k[first]]
 
-        t_ground = self._ground_along(start, direction, slope, reach)
+        t_ground = np.full(n, np.inf)
+        t_ground[exact] = self._ground_along(
+            start[exact], direction[exact], slope[exact], reach[exact]
+        )
         ground = t_ground < best
         best = np.where(ground, t_ground, best)
         what = np.where(ground, GROUND, what)
@@ -495,12 +504,47 @@ class World:
         met = np.isfinite(best)
         t = np.where(met, best, 0.0)
         distance = np.where(met, t / cos_t, length)
-        point = np.where(
-            met[:, None],
-            np.column_stack([start[:, :2] + direction * t[:, None], z0 - t * slope]),
-            np.nan,
-        )
+        xy = np.where(np.isnan(hit_xy), start[:, :2] + direction * t[:, None], hit_xy)
+        point = np.where(met[:, None], np.column_stack([xy, z0 - t * slope]), np.nan)
         return RayHits(distance, point, what)
+
+    def _level_rays(
+        self,
+        start: FloatArray,
+        bearing: FloatArray,
+        tilt: FloatArray,
+        length: FloatArray,
+        best: FloatArray,
+        what: NDArray[np.intp],
+        hit_xy: FloatArray,
+    ) -> NDArray[np.intp]:
+        """The cheap case first: a level ray over flat ground, starting outside every
+        footprint, asks pymunk for the first shape it crosses (``segment_query_first``);
+        when that shape's z-range holds the ray's height, that is the answer (filled in
+        ``best``, ``what``, ``hit_xy``). Returns the indices of the rays still to solve
+        exactly (tilted ones, over terrain, starting in a footprint, or whose first shape
+        the ray passes over or under)."""
+        n = len(start)
+        cheap = (tilt == 0.0) & (start[:, 2] > 0.0) & isinstance(self.terrain, FlatGround)
+        if cheap.any() and len(self._ray_prisms):
+            inside, _ = self._ray_prisms.containing(start[:, 0], start[:, 1])
+            cheap[inside] = False
+        solved = np.zeros(n, dtype=bool)
+        for i in np.flatnonzero(cheap):
+            sx, sy, z = (float(v) for v in start[i])
+            a, reach = float(bearing[i]), float(length[i])
+            end = (sx + reach * math.cos(a), sy + reach * math.sin(a))
+            info = self.space.segment_query_first((sx, sy), end, 0.0, _RAY_FILTER)
+            if info is None:
+                solved[i] = True  # nothing, and flat ground never meets a level ray
+                continue
+            index, z_min, top = self._obstacle_of[info.shape]
+            if info.alpha > 0.0 and z_min <= z < top:
+                best[i] = float(info.alpha) * math.hypot(end[0] - sx, end[1] - sy)
+                what[i] = index
+                hit_xy[i] = (float(info.point.x), float(info.point.y))
+                solved[i] = True
+        return np.flatnonzero(~solved)
 
     def _ground_along(
         self, start: FloatArray, direction: FloatArray, slope: FloatArray, reach: FloatArray
@@ -537,6 +581,9 @@ class World:
             out[refine] = b
         return out
 
+
+_RAY_FILTER = pymunk.ShapeFilter(mask=OBSTACLE_CATEGORY)
+"""What a sensor's ray may meet: every obstacle and wall, whatever the robot's band."""
 
 _OBSTACLE_FILTER = {
     True: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY | BLOCKING_CATEGORY),

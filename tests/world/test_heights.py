@@ -319,3 +319,31 @@ def test_a_ray_starting_under_a_table_sees_it_only_when_it_rises_into_it() -> No
     up = world.raycast((0.0, 0.0, 0.1), 0.0, math.radians(-20.0), 1.0)
     assert up is not None and up.obstacle == 0
     assert up.z == pytest.approx(0.2) and up.distance == pytest.approx(0.1 / math.sin(0.349066))
+
+
+def test_the_cheap_level_rays_agree_with_the_exact_solution() -> None:
+    """Level rays over flat ground ask pymunk first; over a terrain of zeros they are
+    solved by the numpy path: the answers must be the same."""
+    rng = np.random.default_rng(5)
+    obstacles = tuple(
+        Box(float(x), float(y), 0.3, 0.2, float(a), float(h), float(z0))
+        for (x, y), a, h, z0 in zip(
+            rng.uniform(-2, 2, (30, 2)),
+            rng.uniform(-3, 3, 30),
+            rng.uniform(0.05, 0.4, 30),
+            rng.choice([0.0, 0.0, 0.12], 30),
+            strict=True,
+        )
+    ) + (Circle(0.0, 3.0, 0.3, 0.5),)
+    zero = Heightmap(0.5, (-10.0, -10.0), ((0.0,) * 41,) * 41)
+    flat, marched = (
+        World(ROBOT, obstacles, arena=Arena(-3, 3, -3, 4), terrain=t) for t in (None, zero)
+    )
+    n = 400
+    start = np.column_stack([rng.uniform(-2, 2, (n, 2)), rng.uniform(0.02, 0.3, n)])
+    bearing = rng.uniform(-math.pi, math.pi, n)
+    a = flat.raycast_many(start, bearing, np.zeros(n), np.full(n, 3.0))
+    b = marched.raycast_many(start, bearing, np.zeros(n), np.full(n, 3.0))
+    np.testing.assert_array_equal(a.obstacle, b.obstacle)
+    np.testing.assert_allclose(a.distance, b.distance, atol=1e-9)
+    assert (a.obstacle >= 0).sum() > 100 and (a.obstacle == ARENA_WALL).sum() > 10
