@@ -17,13 +17,31 @@ from hexakit.world.scenario import (
     load_scenario,
     parse_scenario,
 )
-from hexakit.world.sensors import ProximityReading, ProximitySensors, SensorMount, paper_layout
+from hexakit.world.sensors import (
+    ProximityReading,
+    ProximitySensors,
+    SensorMount,
+    front_extras,
+    paper_layout,
+)
 from hexakit.world.terrain import FlatGround, Heightmap, Ramp, Rough, Terrain
-from hexakit.world.world import ARENA_WALL, Arena, Contact, World, robot_radius
+from hexakit.world.world import (
+    ARENA_WALL,
+    GROUND,
+    NOTHING,
+    STANDABLE_MAX_M,
+    Arena,
+    Contact,
+    World,
+    robot_radius,
+)
 
 __all__ = [
     "ARENA_WALL",
     "BUILTIN_SCENARIOS",
+    "GROUND",
+    "NOTHING",
+    "STANDABLE_MAX_M",
     "Arena",
     "Box",
     "Circle",
@@ -41,6 +59,7 @@ __all__ = [
     "SensorMount",
     "Terrain",
     "World",
+    "front_extras",
     "load_scenario",
     "paper_layout",
     "parse_scenario",
