@@ -61,8 +61,10 @@ Optional tables (every key optional, defaults shown):
     front_rays = 9
     noise_std_m = 0.0
     rear = false            # add a rear-facing sensor
-    extra_front = false     # add front_low, front_high, front_up (hexakit.world.sensors)
-    front_high_m = 0.20     # front_high's height, m
+    extra_front = false     # add the five beams of hexakit.world.sensors.front_extras:
+    front_foot_m = 0.04     #   front_foot's height, m (level)
+    front_crouch_m = 0.12   #   front_crouch's height, m (level)
+    front_high_m = 0.14     #   front_high's height, m (level)
     front_low_tilt_deg = 10.0    # front_low's tilt, positive down (0, 80]
     front_up_tilt_deg = -15.0    # front_up's tilt, negative: up [-80, 0)
 
@@ -103,6 +105,8 @@ from hexakit.errors import ScenarioError
 from hexakit.geometry import HexapodGeometry
 from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, distance_to, is_convex
 from hexakit.world.sensors import (
+    FRONT_CROUCH_M,
+    FRONT_FOOT_M,
     FRONT_HIGH_M,
     FRONT_LOW_TILT,
     FRONT_UP_TILT,
@@ -162,13 +166,18 @@ class SensorOptions:
     front_beam_width: float = math.radians(70.0)
     front_rays: int = 9
     extra_front: bool = False
-    """Add the beams that see what the robot would hit (``front_low``, ``front_high``,
-    ``front_up``: :func:`~hexakit.world.sensors.front_extras`) after the paper's seven.
-    Off by default for now: the controllers that read the IWA's sensors by name ignore
-    them (the IWA, the paper's IWA, Bug2 and DWA run the paper's scenes exactly as
-    without them), but the map-and-plan navigator folds every beam into its map as a
-    horizontal cone, and the board and the sensors figure draw seven; turn it on in a
-    scene with low obstacles or overhangs (``[sensors] extra_front = true``)."""
+    """Add the beams that see what the robot would hit (``front_low``, ``front_foot``,
+    ``front_crouch``, ``front_high``, ``front_up``:
+    :func:`~hexakit.world.sensors.front_extras`) after the paper's seven. Off by default
+    for now: the controllers that read the paper's sensors by name ignore them (the IWA,
+    the paper's IWA, Bug2 and DWA run the paper's scenes exactly as without them), but
+    the map-and-plan navigator folds every beam into its map as a level cone, and the
+    board and the sensors figure draw seven; turn it on in a scene with low obstacles or
+    overhangs (``[sensors] extra_front = true``)."""
+    front_foot_m: float = FRONT_FOOT_M
+    """``front_foot``'s height, m."""
+    front_crouch_m: float = FRONT_CROUCH_M
+    """``front_crouch``'s height, m."""
     front_high_m: float = FRONT_HIGH_M
     """``front_high``'s height, m."""
     front_low_tilt: float = FRONT_LOW_TILT
@@ -199,6 +208,8 @@ class SensorOptions:
             beam_width=self.front_beam_width,
             rays=self.front_rays,
             noise_std_m=self.noise_std_m,
+            foot_height=self.front_foot_m,
+            crouch_height=self.front_crouch_m,
             high_height=self.front_high_m,
             low_tilt=self.front_low_tilt,
             up_tilt=self.front_up_tilt,
@@ -425,6 +436,8 @@ def parse_scenario(
             ),
             s.integer("front_rays", d.front_rays, minimum=1, maximum=MAX_RAYS),
             s.boolean("extra_front", d.extra_front),
+            s.number("front_foot_m", d.front_foot_m, non_negative=True, maximum=MAX_SIZE_M),
+            s.number("front_crouch_m", d.front_crouch_m, non_negative=True, maximum=MAX_SIZE_M),
             s.number("front_high_m", d.front_high_m, non_negative=True, maximum=MAX_SIZE_M),
             _tilt(s, "front_low_tilt_deg", d.front_low_tilt, down=True),
             _tilt(s, "front_up_tilt_deg", d.front_up_tilt, down=False),

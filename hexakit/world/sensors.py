@@ -16,32 +16,36 @@ and left side sensors, front to rear, one by each leg. hexakit calls them ``fron
 backward, for reversing safely. These seven (eight) are horizontal at 0.10 m.
 
 What the robot would hit (beyond the paper; :func:`front_extras`, ``[sensors] extra_front =
-true``). The paper's beams at 0.10 m miss everything lower (a 5 cm
-bar) and everything that starts higher (a table top the body would hit), so three more
-beams share the front sensor's mount and cone (70°, the robot's width at Dmin):
+true``). The paper's beams at 0.10 m miss everything lower (a 5 cm bar) and everything that
+starts higher (a table top at 0.125 m that the standing robot's knees, at 0.138 m, would
+hit), so five more beams share the front sensor's mount and cone (70°, the robot's width
+at Dmin). Three are level, at the heights that decide what the robot can do: a level beam
+that reads its full range *proves* its height free ahead, one that reads short saw
+something at its height:
 
-==============  =======  ======  ==========================================================
-name            height   tilt    sees
-==============  =======  ======  ==========================================================
-``front_low``   0.10 m   10° ↓   the ground 0.58 m ahead (its range: a reading below it is
-                                 something standing on the ground, or the ground rising);
-                                 it dips below 2 cm from 0.46 m on, so a low bar is seen
-                                 before the robot reaches Dmin (0.45 m)
-``front_high``  0.20 m   0°      anything across 0.20 m: an overhang the body and knees
-                                 (up to about 0.17 m) would hit, seen as early as a wall
-``front_up``    0.10 m   15° ↑   the underside of an overhang, z = 0.10 + d·sin 15° (up to
-                                 0.36 m at 1 m): how much room there is below it
-==============  =======  ======  ==========================================================
+================  =======  ======  ========================================================
+name              height   tilt    what it tells
+================  =======  ======  ========================================================
+``front_low``     0.10 m   10° ↓   meets the ground 0.58 m ahead (its range, beyond the
+                                   IWA's Dmin + hysteresis, 0.53 m: on flat ground it reads
+                                   "clear"); anything standing on the ground nearer, and
+                                   rising ground (a hit at height 0.10 − d·sin 10°)
+``front_foot``    0.04 m   0°      free: what ``front_low`` sees is lower than 4 cm, low
+                                   enough to step over (a 6 cm swing clears it)
+``front_crouch``  0.12 m   0°      free: there is room for the crouched robot (its top
+                                   0.138 − 0.03 m, plus a margin)
+``front_high``    0.14 m   0°      sees what the standing robot's top (its knees) would
+                                   hit: an overhang, as early as a wall
+``front_up``      0.10 m   15° ↑   the underside of an overhang, z = 0.10 + d·sin 15°
+                                   (up to 0.36 m at 1 m): how much room there is below it
+================  =======  ======  ========================================================
 
-A controller tells the cases apart by which beams see it (a hit's height is
-``height − d·sin(tilt)``, :class:`~hexakit.iwa.interface.SensorInfo` gives both): only
-``front_low`` → something low, step over it (or around, if its top, the highest
-``front_low`` hit while approaching, is above the step limit); ``front_high`` and/or
-``front_up`` but not ``front`` nor ``front_low`` → an overhang with room below it at least
-the height ``front_up`` reads, crouch under it if that clears the crouched robot;
-``front`` (and the others) → a wall, go around. On flat ground ``front_low`` reads its
-range, so a controller that knows nothing of it (and treats a reading below the range as
-an obstacle) sees nothing there.
+A controller tells the cases apart by which beams see what (a hit's height is
+``height − d·sin(tilt)``; :class:`~hexakit.iwa.interface.SensorInfo` gives both): hits
+below a free ``front_foot`` → step over; hits above a free ``front_crouch`` (``front_high``,
+``front_up``) → crouch under; ``front`` or ``front_foot`` and ``front_high`` together → a wall,
+go around. On flat ground every extra beam reads its range, so a controller that knows
+nothing of them (and takes a reading below the range for an obstacle) sees nothing there.
 """
 
 from __future__ import annotations
@@ -60,6 +64,8 @@ from hexakit.world.world import GROUND, NOTHING, World
 FloatArray = NDArray[np.float64]
 
 __all__ = [
+    "FRONT_CROUCH_M",
+    "FRONT_FOOT_M",
     "FRONT_HIGH_M",
     "FRONT_LOW_TILT",
     "FRONT_UP_TILT",
@@ -83,8 +89,16 @@ the IWA's Dmin plus its hysteresis (0.53 m), so on flat ground it never reads ne
 than what the controllers take for a clear front."""
 FRONT_UP_TILT = math.radians(-15.0)
 """``front_up``'s tilt (rad; negative: up)."""
-FRONT_HIGH_M = 0.20
-"""``front_high``'s height (m): above the body plate and the knees of the standing robot."""
+FRONT_FOOT_M = 0.04
+"""``front_foot``'s height (m): the highest obstacle the robot steps over is below it."""
+FRONT_CROUCH_M = 0.12
+"""``front_crouch``'s height (m): the crouched robot's top (0.108 m) plus a margin."""
+FRONT_HIGH_M = 0.14
+"""``front_high``'s height (m): the standing robot's top, its knees (0.138 m). An
+overhang above it clears the standing robot; one below it (and above ``front_crouch``)
+is one to crouch under."""
+MAX_TILT = math.radians(80.0)
+"""The steepest beam (rad, up or down)."""
 
 
 @dataclass(frozen=True)
@@ -139,10 +153,6 @@ class SensorMount:
                 f"sensor {self.name!r}: tilt must be within ±{math.degrees(MAX_TILT):g}° "
                 f"(rad, positive down), got {self.tilt!r}"
             )
-
-
-MAX_TILT = math.radians(80.0)
-"""The steepest beam (rad, up or down)."""
 
 
 class ProximityReading(NamedTuple):
@@ -211,12 +221,15 @@ def front_extras(
     beam_width: float = math.radians(70.0),
     rays: int = 9,
     noise_std_m: float = 0.0,
+    foot_height: float = FRONT_FOOT_M,
+    crouch_height: float = FRONT_CROUCH_M,
     high_height: float = FRONT_HIGH_M,
     low_tilt: float = FRONT_LOW_TILT,
     up_tilt: float = FRONT_UP_TILT,
 ) -> tuple[SensorMount, ...]:
-    """The three beams that see what the robot would hit: ``front_low``, ``front_high``,
-    ``front_up`` (the module's table), on the front sensor's mount and cone.
+    """The five beams that see what the robot would hit (the module's table), on the front
+    sensor's mount and cone: ``front_low``, ``front_foot``, ``front_crouch``,
+    ``front_high``, ``front_up``. ``height`` is the tilted beams' mount height.
 
     ``front_low``'s range is where it meets flat ground, ``height / sin(low_tilt)`` (or
     ``range_m`` if nearer): it cannot see farther on flat ground, and reading its range
@@ -228,34 +241,16 @@ def front_extras(
         )
     front_x = max(x for x, _ in geometry.outline)
     ground_m = height / math.sin(low_tilt) if height > 0 else range_m
+
+    def beam(name: str, h: float, reach: float, tilt: float = 0.0) -> SensorMount:
+        return SensorMount(name, front_x, 0.0, 0.0, h, reach, beam_width, rays, noise_std_m, tilt)
+
     return (
-        SensorMount(
-            "front_low",
-            front_x,
-            0.0,
-            0.0,
-            height,
-            min(range_m, ground_m),
-            beam_width,
-            rays,
-            noise_std_m,
-            low_tilt,
-        ),
-        SensorMount(
-            "front_high", front_x, 0.0, 0.0, high_height, range_m, beam_width, rays, noise_std_m
-        ),
-        SensorMount(
-            "front_up",
-            front_x,
-            0.0,
-            0.0,
-            height,
-            range_m,
-            beam_width,
-            rays,
-            noise_std_m,
-            up_tilt,
-        ),
+        beam("front_low", height, min(range_m, ground_m), low_tilt),
+        beam("front_foot", foot_height, range_m),
+        beam("front_crouch", crouch_height, range_m),
+        beam("front_high", high_height, range_m),
+        beam("front_up", height, range_m, up_tilt),
     )
 
 
@@ -407,14 +402,14 @@ class ProximitySensors:
         rays = world_rays(self._body_rays, (x0, y0, yaw0), base, roll, pitch)
         hits = world.raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
         out = []
+        dist, what, point = hits.distance.tolist(), hits.obstacle.tolist(), hits.point.tolist()
         for m, rows in zip(self.mounts, self._slices, strict=True):
-            j = rows.start + int(np.argmin(hits.distance[rows]))
-            if hits.obstacle[j] == NOTHING:
+            j = min(range(rows.start, rows.stop), key=dist.__getitem__)  # the first nearest
+            if what[j] == NOTHING:
                 reading = ProximityReading(m.range_m, math.nan, math.nan, NOTHING)
             else:
-                x, y, z = hits.point[j]
-                d = float(min(hits.distance[j], m.range_m))
-                reading = ProximityReading(d, float(x), float(y), int(hits.obstacle[j]), float(z))
+                x, y, z = point[j]
+                reading = ProximityReading(min(dist[j], m.range_m), x, y, what[j], z)
             if m.noise_std_m > 0 and self.rng is not None:
                 noisy = reading.distance + self.rng.normal(0.0, m.noise_std_m)
                 reading = reading._replace(distance=float(min(max(noisy, 0.0), m.range_m)))

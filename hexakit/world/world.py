@@ -467,6 +467,11 @@ class World:
         hit_xy = np.full((n, 2), np.nan)
 
         exact = self._level_rays(start, bearing, tilt, length, best, what, hit_xy)
+        if not len(exact):  # every ray answered by pymunk: level, over flat ground
+            met = np.isfinite(best)
+            distance = np.where(met, best, length)
+            point = np.column_stack([hit_xy, np.where(met, z0, np.nan)])
+            return RayHits(distance, point, what)
         r, k, t_in, t_out = self._ray_prisms.ray_spans(
             start[exact, :2], direction[exact], reach[exact]
         )
@@ -527,22 +532,31 @@ class World:
         n = len(start)
         cheap = (tilt == 0.0) & (start[:, 2] > 0.0) & isinstance(self.terrain, FlatGround)
         if cheap.any() and len(self._ray_prisms):
-            inside, _ = self._ray_prisms.containing(start[:, 0], start[:, 1])
-            cheap[inside] = False
+            # A ray starting inside a footprint goes the exact way (pymunk's segment query
+            # does not report the shape it starts in). Ask pymunk first whether any shape's
+            # box is near the starts at all: in open space, none is.
+            lo, hi = start[:, :2].min(axis=0), start[:, :2].max(axis=0)
+            box = pymunk.BB(float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+            if self.space.bb_query(box, _RAY_FILTER):
+                inside, _ = self._ray_prisms.containing(start[:, 0], start[:, 1])
+                cheap[inside] = False
         solved = np.zeros(n, dtype=bool)
-        for i in np.flatnonzero(cheap):
-            sx, sy, z = (float(v) for v in start[i])
-            a, reach = float(bearing[i]), float(length[i])
+        rows = np.flatnonzero(cheap).tolist()
+        if not rows:
+            return np.flatnonzero(~solved)
+        xyz, bear, reach_m = start[rows].tolist(), bearing[rows].tolist(), length[rows].tolist()
+        query, shape_of = self.space.segment_query_first, self._obstacle_of
+        for i, (sx, sy, z), a, reach in zip(rows, xyz, bear, reach_m, strict=True):
             end = (sx + reach * math.cos(a), sy + reach * math.sin(a))
-            info = self.space.segment_query_first((sx, sy), end, 0.0, _RAY_FILTER)
+            info = query((sx, sy), end, 0.0, _RAY_FILTER)
             if info is None:
                 solved[i] = True  # nothing, and flat ground never meets a level ray
                 continue
-            index, z_min, top = self._obstacle_of[info.shape]
+            index, z_min, top = shape_of[info.shape]
             if info.alpha > 0.0 and z_min <= z < top:
-                best[i] = float(info.alpha) * math.hypot(end[0] - sx, end[1] - sy)
+                best[i] = info.alpha * math.hypot(end[0] - sx, end[1] - sy)
                 what[i] = index
-                hit_xy[i] = (float(info.point.x), float(info.point.y))
+                hit_xy[i] = (info.point.x, info.point.y)
                 solved[i] = True
         return np.flatnonzero(~solved)
 

@@ -100,18 +100,24 @@ def _extra() -> tuple[SensorMount, ...]:
 
 
 def test_the_extra_front_beams_and_their_ranges() -> None:
-    low, high, up = front_extras(ROBOT)
-    assert (low.name, high.name, up.name) == ("front_low", "front_high", "front_up")
+    extra = front_extras(ROBOT)
+    assert [m.name for m in extra] == [
+        "front_low",
+        "front_foot",
+        "front_crouch",
+        "front_high",
+        "front_up",
+    ]
+    low, foot, crouch, high, up = extra
     assert low.tilt == pytest.approx(math.radians(10)) and up.tilt == pytest.approx(
         -math.radians(15)
     )
-    assert high.tilt == 0.0 and high.height == pytest.approx(0.20)
+    assert [(m.height, m.tilt) for m in (foot, crouch, high)] == [(0.04, 0), (0.12, 0), (0.14, 0)]
     # front_low looks exactly as far as flat ground: beyond the IWA's Dmin + hysteresis
     assert low.range_m == pytest.approx(0.10 / math.sin(math.radians(10)))
     assert low.range_m > 0.45 + 0.08
     assert all(
-        m.x == LAYOUT[0].x and m.beam_width == pytest.approx(math.radians(70))
-        for m in (low, high, up)
+        m.x == LAYOUT[0].x and m.beam_width == pytest.approx(math.radians(70)) for m in extra
     )
     with pytest.raises(InputError, match="low_tilt"):
         front_extras(ROBOT, low_tilt=-0.1)
@@ -119,16 +125,17 @@ def test_the_extra_front_beams_and_their_ranges() -> None:
         SensorMount("x", 0.0, 0.0, 0.0, tilt=math.radians(85))
 
 
-def test_on_flat_ground_front_low_reads_its_range_and_sees_the_ground() -> None:
+def test_on_flat_ground_every_extra_beam_reads_its_range() -> None:
     readings = ProximitySensors(_extra()).read(World(ROBOT))
     low = readings[7]
     assert low.distance == pytest.approx(0.10 / math.sin(math.radians(10)), abs=1e-9)
-    assert low.z == pytest.approx(0.0, abs=1e-9)
+    assert low.z == pytest.approx(0.0, abs=1e-9) and low.obstacle == GROUND
     assert all(r.obstacle == NOTHING for r in readings[:7] + readings[8:])
+    assert [r.distance for r in readings] == pytest.approx([m.range_m for m in _extra()], abs=1e-12)
 
 
-def test_an_obstacle_below_every_horizontal_beam_is_seen_by_front_low() -> None:
-    bar = Box(0.7, 0.0, 0.05, 2.0, 0.0, 0.06)  # 6 cm: under the 0.10 m beams
+def test_an_obstacle_below_every_level_beam_is_seen_by_front_low() -> None:
+    bar = Box(0.7, 0.0, 0.05, 2.0, 0.0, 0.035)  # 3.5 cm: under every level beam
     readings = ProximitySensors(_extra()).read(World(ROBOT, (bar,)))
     assert all(r.obstacle == NOTHING for i, r in enumerate(readings) if i != 7)
     low = readings[7]
@@ -138,17 +145,21 @@ def test_an_obstacle_below_every_horizontal_beam_is_seen_by_front_low() -> None:
     assert low.distance == pytest.approx(d, abs=1e-9)
     assert low.z == pytest.approx(0.10 - d * math.sin(math.radians(10)), abs=1e-9)
     assert 0.0 < low.z < bar.height
+    # a taller bar is also seen by the beam at the foot: too high to step over
+    taller = ProximitySensors(_extra()).read(World(ROBOT, (Box(0.7, 0.0, 0.05, 2.0, 0.0, 0.06),)))
+    assert taller[8].obstacle == 0 and taller[0].obstacle == NOTHING
 
 
 def test_an_overhang_is_seen_by_front_high_and_front_up_reads_its_underside() -> None:
-    # A table top from x = 0.25 on, 0.15–0.26 m (the robot partly under it already).
-    table = Box(0.75, 0.0, 1.0, 2.0, 0.0, 0.26, 0.15)
+    # The built-in table's top, 0.125–0.15 m, from x = 0.2 on (the robot partly under it)
+    table = Box(0.7, 0.0, 1.0, 2.0, 0.0, 0.15, 0.125)
     readings = ProximitySensors(_extra()).read(World(ROBOT, (table,)))
-    front, low, high, up = readings[0], readings[7], readings[8], readings[9]
-    assert front.obstacle == NOTHING and low.obstacle == GROUND
-    assert high.obstacle == 0 and high.distance == pytest.approx(0.25 - 0.12)
-    assert up.obstacle == 0 and up.z == pytest.approx(0.15)  # the underside: the room below
-    assert up.distance == pytest.approx(0.05 / math.sin(math.radians(15)))
+    front, low, foot, crouch, high, up = (readings[i] for i in (0, 7, 8, 9, 10, 11))
+    assert front.obstacle == foot.obstacle == crouch.obstacle == NOTHING  # room below
+    assert low.obstacle == GROUND
+    assert high.obstacle == 0 and high.distance == pytest.approx(0.2 - 0.12)
+    assert up.obstacle == 0 and up.z == pytest.approx(0.125)  # the underside: the room below
+    assert up.distance == pytest.approx(0.025 / math.sin(math.radians(15)))
 
 
 def test_a_ramp_ahead_is_read_by_the_level_beams_too() -> None:
@@ -182,7 +193,7 @@ def test_the_sensors_table_turns_the_extra_beams_on_and_checks_tilts() -> None:
     assert [m.name for m in parse_scenario(base).sensors.mounts(ROBOT)] == [m.name for m in LAYOUT]
     on = parse_scenario(base + "[sensors]\nextra_front = true\nfront_low_tilt_deg = 20.0\n")
     mounts = on.sensors.mounts(ROBOT)
-    assert [m.name for m in mounts][7:] == ["front_low", "front_high", "front_up"]
+    assert [m.name for m in mounts][7:] == [m.name for m in front_extras(ROBOT)]
     assert mounts[7].tilt == pytest.approx(math.radians(20))
     assert SensorOptions().front_low_tilt == FRONT_LOW_TILT
     with pytest.raises(ScenarioError, match=r"front_low_tilt_deg.*\(0, 80\] degrees, down"):
