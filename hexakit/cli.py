@@ -578,7 +578,7 @@ def _figures(args: argparse.Namespace) -> str:
     if sys.stderr.isatty():
         from tqdm import tqdm
 
-        steps = len(SCENES) + len(MOTIONS) + 1 + len(FIGURE_STEMS)  # runs, then drawings
+        steps = len(SCENES) + len(MOTIONS) + 2 + len(FIGURE_STEMS)  # runs, then drawings
         bar = tqdm(total=steps, desc="figures", leave=False)
 
         def tell(msg: str) -> None:

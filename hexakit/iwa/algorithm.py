@@ -59,12 +59,56 @@ from hexakit.iwa.paper import (
     IWAPaperParams,
     Mode,
     PaperIWA,
+    Transition,
     other_side,
     side_readings,
+    transitions,
     turn_mode,
 )
 
 FOLLOW = {"left": Mode.FOLLOW_LEFT, "right": Mode.FOLLOW_RIGHT}
+
+_M = Mode
+_FOLLOWING = (_M.FOLLOW_LEFT, _M.FOLLOW_RIGHT)
+_TURNS = (_M.TURN_LEFT, _M.TURN_RIGHT)
+_WALKING = (_M.FORWARD, _M.SIDESTEP_LEFT, _M.SIDESTEP_RIGHT, *_FOLLOWING)
+_ACTIVE = (*_WALKING, _M.ASSESS, *_TURNS)
+
+IWA_TRANSITIONS: tuple[Transition, ...] = (
+    *transitions((*_ACTIVE, _M.REVERSE, _M.ESCAPE), _M.AT_GOAL, "R0", "goal within its radius"),
+    *transitions(_ACTIVE, _M.ESCAPE, "B2", "no progress for t_stuck"),
+    *transitions(_ACTIVE, _M.REVERSE, "R1", "D < Dcr"),
+    *transitions(_WALKING, _M.ASSESS, "R2", "D < Dmin"),
+    Transition(_M.ASSESS, _M.TURN_LEFT, "R2 assess", "left freer (or goal left)"),
+    Transition(_M.ASSESS, _M.TURN_RIGHT, "R2 assess", "right freer (or goal right)"),
+    Transition(_M.ASSESS, _M.TURN_LEFT, "B4 loop", "back at a hit point: other side"),
+    Transition(_M.ASSESS, _M.TURN_RIGHT, "B4 loop", "back at a hit point: other side"),
+    Transition(_M.TURN_LEFT, _M.FORWARD, "R2 done", "D >= Dmin + h (B1 off)"),
+    Transition(_M.TURN_RIGHT, _M.FORWARD, "R2 done", "D >= Dmin + h (B1 off)"),
+    *(
+        Transition(turn, follow, "B1", "front clear, boundary beside")
+        for turn in _TURNS
+        for follow in _FOLLOWING
+    ),
+    Transition(_M.REVERSE, _M.ASSESS, "R1 done", "reversed t_rev, D >= Dcr + h"),
+    Transition(_M.REVERSE, _M.ASSESS, "B3", "rear not clear"),
+    Transition(_M.FORWARD, _M.SIDESTEP_LEFT, "R3", "min(DR) < Dsmin"),
+    Transition(_M.FORWARD, _M.SIDESTEP_RIGHT, "R3", "min(DL) < Dsmin"),
+    Transition(_M.SIDESTEP_LEFT, _M.SIDESTEP_RIGHT, "R3", "min(DL) < Dsmin, nearer"),
+    Transition(_M.SIDESTEP_RIGHT, _M.SIDESTEP_LEFT, "R3", "min(DR) < Dsmin, nearer"),
+    Transition(_M.SIDESTEP_LEFT, _M.FORWARD, "R3 done", "min(DR) > Dsmin + h"),
+    Transition(_M.SIDESTEP_RIGHT, _M.FORWARD, "R3 done", "min(DL) > Dsmin + h"),
+    Transition(_M.ESCAPE, _M.TURN_LEFT, "B2 escape", "backed off: turn round"),
+    Transition(_M.ESCAPE, _M.TURN_RIGHT, "B2 escape", "backed off: turn round"),
+    Transition(_M.FOLLOW_LEFT, _M.TURN_RIGHT, "B4 loop", "round to the hit point"),
+    Transition(_M.FOLLOW_RIGHT, _M.TURN_LEFT, "B4 loop", "round to the hit point"),
+    *transitions(_FOLLOWING, _M.FORWARD, "B1 exit", "nearer than the hit point, goal free"),
+    *transitions(_FOLLOWING, _M.FORWARD, "B1 lost", "boundary unseen t_lost"),
+)
+"""``iwa``'s flowchart (Fig. 5): the paper's changes of mode (:data:`PAPER_TRANSITIONS
+<hexakit.iwa.paper.PAPER_TRANSITIONS>`, with the following modes among those R0-R2
+interrupt) and those of B1-B4. The union over the switches: ``R2 done`` happens only
+with B1 off, ``B1`` only with it on."""
 
 
 @dataclass(frozen=True)
@@ -257,10 +301,7 @@ class IWA(PaperIWA):
     params: IWAParams
     memory: ExtendedMemory
 
-    ASSESS_FROM: ClassVar[frozenset[Mode]] = PaperIWA.ASSESS_FROM | {
-        Mode.FOLLOW_LEFT,
-        Mode.FOLLOW_RIGHT,
-    }
+    TRANSITIONS: ClassVar[tuple[Transition, ...]] = IWA_TRANSITIONS
 
     def _new_memory(self) -> ExtendedMemory:
         return ExtendedMemory()
@@ -298,14 +339,10 @@ class IWA(PaperIWA):
     def _priority(self, obs: Observation) -> tuple[Mode, str] | None:
         """R0, then B2 (no progress), then R1 and R2 (the paper's order)."""
         p, m = self.params, self.memory
-        if m.mode is not Mode.AT_GOAL and goal_distance(obs) <= obs.goal[2]:
+        if m.mode in self.sources("R0") and goal_distance(obs) <= obs.goal[2]:
             return super()._priority(obs)
         stalled = obs.time_s - m.anchor_s
-        if (
-            p.no_progress_escape
-            and m.mode not in (Mode.ESCAPE, Mode.REVERSE, Mode.AT_GOAL)
-            and stalled > p.stuck_time_s
-        ):
+        if p.no_progress_escape and m.mode in self.sources("B2") and stalled > p.stuck_time_s:
             m.anchor, m.anchor_s = (obs.pose[0], obs.pose[1]), obs.time_s  # a fresh start
             return Mode.ESCAPE, f"B2: no progress for {stalled:.1f} s > {p.stuck_time_s} s"
         return super()._priority(obs)

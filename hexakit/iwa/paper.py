@@ -32,6 +32,13 @@ fires, the mode for the next decision. Every change of mode is recorded in
 and assess is a mode of its own, one decision long (the robot halts for one sensor
 period while it compares the sides), and it appears in the events.
 
+The transition table :attr:`PaperIWA.TRANSITIONS` lists every change of mode the code can
+make, one :class:`Transition` (from, to, rule, condition) each. It is not documentation
+beside the code: the priority rules take the modes they interrupt from it
+(:meth:`PaperIWA.sources`), and :meth:`PaperIWA._enter` refuses a change that is not in it
+(:class:`TransitionError`). The flowchart (Fig. 5, ``hexakit.plots.flowchart``) is drawn
+from it, so the picture cannot disagree with the code.
+
 Hysteresis (beyond the paper's words, which give no numbers at all): a threshold is
 entered at its value and left only ``hysteresis_m`` beyond it, so a reading that hovers
 at a threshold does not make the mode chatter.
@@ -48,14 +55,15 @@ lack, each addition behind its own switch.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, fields
 from enum import Enum
-from typing import ClassVar
+from functools import cache
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from hexakit.errors import InputError
+from hexakit.errors import HexakitError, InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.goal import goal_distance, heading_error, steer_for_goal
 from hexakit.iwa.interface import ModeEvent, Observation
@@ -94,6 +102,60 @@ MODES = tuple(m.value for m in Mode)
 
 Decision = tuple[MotionCommand, tuple[Mode, str] | None]
 """What a mode's handler returns: this decision's command, and (next mode, cause) or None."""
+
+
+class TransitionError(HexakitError, RuntimeError):
+    """A controller tried a change of mode its transition table does not list (a bug)."""
+
+
+class Transition(NamedTuple):
+    """One change of mode a controller may make: an edge of its flowchart (Fig. 5)."""
+
+    from_mode: Mode
+    """The mode left."""
+    to_mode: Mode
+    """The mode entered."""
+    rule: str
+    """The rule that makes it, as the event's cause begins (the text before ``:``):
+    ``"R1"``, ``"R1 done"``, ``"B4 loop"``..."""
+    condition: str
+    """When it fires, in the paper's terms (D, Dmin, Dcr, DR, DL, Dsmin)."""
+
+
+def transitions(
+    sources: Iterable[Mode], to_mode: Mode, rule: str, condition: str
+) -> tuple[Transition, ...]:
+    """One :class:`Transition` from each of ``sources`` to ``to_mode`` (a rule that
+    interrupts several modes is one row per mode)."""
+    return tuple(Transition(m, to_mode, rule, condition) for m in sources)
+
+
+def rule_of(cause: str) -> str:
+    """The rule an event's cause names: its text before the first ``:``."""
+    return cause.split(":", 1)[0].strip()
+
+
+_M = Mode
+_WALKING = (_M.FORWARD, _M.SIDESTEP_LEFT, _M.SIDESTEP_RIGHT)
+_PAPER_ACTIVE = (_M.FORWARD, _M.ASSESS, _M.TURN_LEFT, _M.TURN_RIGHT, *_WALKING[1:])
+
+PAPER_TRANSITIONS: tuple[Transition, ...] = (
+    *transitions((*_PAPER_ACTIVE, _M.REVERSE), _M.AT_GOAL, "R0", "goal within its radius"),
+    *transitions(_PAPER_ACTIVE, _M.REVERSE, "R1", "D < Dcr"),
+    *transitions(_WALKING, _M.ASSESS, "R2", "D < Dmin"),
+    Transition(_M.ASSESS, _M.TURN_LEFT, "R2 assess", "left freer (or goal left)"),
+    Transition(_M.ASSESS, _M.TURN_RIGHT, "R2 assess", "right freer (or goal right)"),
+    Transition(_M.TURN_LEFT, _M.FORWARD, "R2 done", "D >= Dmin + h"),
+    Transition(_M.TURN_RIGHT, _M.FORWARD, "R2 done", "D >= Dmin + h"),
+    Transition(_M.REVERSE, _M.ASSESS, "R1 done", "reversed t_rev, D >= Dcr + h"),
+    Transition(_M.FORWARD, _M.SIDESTEP_LEFT, "R3", "min(DR) < Dsmin"),
+    Transition(_M.FORWARD, _M.SIDESTEP_RIGHT, "R3", "min(DL) < Dsmin"),
+    Transition(_M.SIDESTEP_LEFT, _M.SIDESTEP_RIGHT, "R3", "min(DL) < Dsmin, nearer"),
+    Transition(_M.SIDESTEP_RIGHT, _M.SIDESTEP_LEFT, "R3", "min(DR) < Dsmin, nearer"),
+    Transition(_M.SIDESTEP_LEFT, _M.FORWARD, "R3 done", "min(DR) > Dsmin + h"),
+    Transition(_M.SIDESTEP_RIGHT, _M.FORWARD, "R3 done", "min(DL) > Dsmin + h"),
+)
+"""``iwa-paper``'s flowchart (Fig. 5): every change of mode rules R0-R4 make."""
 
 
 def _check_positive(params: object, names: tuple[str, ...], allow_zero: tuple[str, ...]) -> None:
@@ -270,10 +332,28 @@ class PaperIWA:
     summary: ClassVar[str] = "the paper's Intelligent Walking Algorithm, rules R0-R4 only"
     Params: ClassVar[type] = IWAPaperParams
 
-    #: The modes R2 (halt and assess) interrupts: the robot walking on.
-    ASSESS_FROM: ClassVar[frozenset[Mode]] = frozenset(
-        {Mode.FORWARD, Mode.SIDESTEP_LEFT, Mode.SIDESTEP_RIGHT}
-    )
+    #: Every change of mode this controller can make (its Fig. 5 flowchart). The
+    #: priority rules read the modes they interrupt from it; ``_enter`` checks each
+    #: change against it.
+    TRANSITIONS: ClassVar[tuple[Transition, ...]] = PAPER_TRANSITIONS
+
+    @classmethod
+    def sources(cls, rule: str) -> frozenset[Mode]:
+        """The modes ``rule`` (e.g. ``"R1"``) leaves, from :attr:`TRANSITIONS`."""
+        return _sources(cls.TRANSITIONS, rule)
+
+    @classmethod
+    def transition(cls, from_mode: Mode, to_mode: Mode, cause: str) -> Transition:
+        """The row of :attr:`TRANSITIONS` a change with this cause is; raises
+        :class:`TransitionError` when there is none."""
+        rule = rule_of(cause)
+        for t in cls.TRANSITIONS:
+            if t.from_mode is from_mode and t.to_mode is to_mode and t.rule == rule:
+                return t
+        raise TransitionError(
+            f"{cls.name}: {from_mode.value} -> {to_mode.value} by {rule!r} is not in its "
+            f"transition table ({cause!r})"
+        )
 
     def __init__(self, params: IWAPaperParams | None = None) -> None:
         self.params = params if params is not None else self.Params()
@@ -317,6 +397,7 @@ class PaperIWA:
         m = self.memory
         if mode is m.mode:
             return
+        self.transition(m.mode, mode, cause)
         self.events.append(ModeEvent(obs.time_s, m.mode.value, mode.value, cause))
         m.mode, m.since_s, m.turn_start_yaw = mode, obs.time_s, obs.pose[2]
 
@@ -338,22 +419,18 @@ class PaperIWA:
         """R0, R1, R2, in the paper's order: the first that fires names the next mode."""
         p, mode = self.params, self.memory.mode
         dist = goal_distance(obs)
-        if mode is not Mode.AT_GOAL and dist <= obs.goal[2]:
+        if mode in self.sources("R0") and dist <= obs.goal[2]:
             return Mode.AT_GOAL, f"R0: goal {dist:.2f} m away, within its {obs.goal[2]} m"
         front = obs.reading("front")
-        if front < p.d_cr_m and mode in self._reverse_from():
+        if front < p.d_cr_m and mode in self.sources("R1"):
             return Mode.REVERSE, f"R1: D={front:.2f} m < Dcr={p.d_cr_m} m"
-        if front < p.d_min_m and mode in self.ASSESS_FROM and self._r2_applies(obs):
+        if front < p.d_min_m and mode in self.sources("R2") and self._r2_applies(obs):
             return Mode.ASSESS, f"R2: D={front:.2f} m < Dmin={p.d_min_m} m"
         return None
 
     def _r2_applies(self, obs: Observation) -> bool:
-        """Whether R2 applies in the current mode beyond ``ASSESS_FROM`` (always, here)."""
+        """Whether R2 applies in the current mode beyond its sources (always, here)."""
         return True
-
-    def _reverse_from(self) -> frozenset[Mode]:
-        """The modes R1 interrupts: all but reversing itself and the goal."""
-        return frozenset(Mode) - {Mode.REVERSE, Mode.AT_GOAL, Mode.ESCAPE}
 
     # ----------------------------------------------------------- handlers
     def _at_goal(self, obs: Observation) -> Decision:
@@ -457,6 +534,11 @@ class PaperIWA:
         )
 
 
+@cache
+def _sources(table: tuple[Transition, ...], rule: str) -> frozenset[Mode]:
+    return frozenset(t.from_mode for t in table if t.rule == rule)
+
+
 def demo(controller: PaperIWA) -> None:  # pragma: no cover - a demonstration for students
     """Print the mode and command of each rule on made-up readings."""
     names = ("front", "R1", "R2", "R3", "L1", "L2", "L3")
@@ -482,11 +564,16 @@ if __name__ == "__main__":  # pragma: no cover
 
 __all__ = [
     "MODES",
+    "PAPER_TRANSITIONS",
     "IWAMemory",
     "IWAPaperParams",
     "Mode",
     "PaperIWA",
+    "Transition",
+    "TransitionError",
     "other_side",
+    "rule_of",
     "side_readings",
+    "transitions",
     "turn_mode",
 ]

@@ -46,6 +46,7 @@ from hexakit.plots.common import (
     sensor_mounts,
     sensor_rays,
 )
+from hexakit.plots.flowchart import iwa_flowcharts, tuning_loop
 from hexakit.plots.mapping import map_snapshots
 from hexakit.sim import SimLog, Simulation, controller_for, metrics
 from hexakit.world import Scenario, load_scenario, parse_scenario, robot_radius
@@ -208,6 +209,42 @@ def fig10_joint_angles(motions: dict[str, SimLog], leg: int = 0) -> Figure:
     _legend_outside(axes[0])
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(f"Fig. 10 — joint angles of leg {LEG_NAMES[leg]}")
+    return fig
+
+
+def fig10_joint_angles_continuous(log: SimLog, leg: int = 0) -> Figure:
+    """Fig. 10 as the paper plots it: one continuous trace of one leg's joint angles
+    (coxa red, femur blue, tibia green; deg) while the robot walks the motions of
+    :data:`MOTIONS` one after another, without stopping (:func:`sequence_run`); each
+    motion's stretch is shaded and named above the trace."""
+    fig = Figure(figsize=(12, 3.8), layout="constrained")
+    ax = fig.subplots()
+    for j in range(3):
+        ax.plot(
+            log.t,
+            np.degrees(log.joint_angle[:, leg, j]),
+            color=JOINT_COLOURS[j],
+            label=JOINT_NAMES[j],
+        )
+    states = log.controller_state
+    change = np.flatnonzero(np.r_[True, states[1:] != states[:-1]])
+    bounds = np.r_[change, len(log.t) - 1]
+    for k, (a, b) in enumerate(itertools.pairwise(bounds)):
+        ax.axvspan(log.t[a], log.t[b], color="0.93" if k % 2 else "0.85", lw=0, zorder=0)
+        ax.text(
+            (log.t[a] + log.t[b]) / 2,
+            1.02,
+            str(states[a]),
+            transform=ax.get_xaxis_transform(),
+            ha="center",
+            va="bottom",
+            fontsize=9,
+        )
+    ax.set(xlabel="time [s]", ylabel="angle [deg]", xlim=(log.t[0], log.t[-1]))
+    _legend_outside(ax)
+    fig.suptitle(
+        f"Fig. 10 — joint angles of leg {LEG_NAMES[leg]}, one run through " + ", ".join(MOTIONS)
+    )
     return fig
 
 
@@ -465,10 +502,55 @@ def motion_run(name: str) -> Run:
     return Run(sc, Simulation(sc, FixedCommand(MOTIONS[name])).run())
 
 
+MOTION_SEQUENCE_RUN = "motion-sequence"
+"""The run behind the continuous Fig. 10: every motion of :data:`MOTIONS` in turn."""
+MOTION_STRETCH_S = 4.0
+"""How long each motion lasts in :func:`sequence_run`, s (as each of :func:`motion_run`)."""
+
+
+class MotionSequence:
+    """A controller that sends each of :data:`MOTIONS` for ``stretch_s`` in turn (its
+    state is the motion's name, so the log says which motion each sample belongs to)."""
+
+    name = "motion-sequence"
+
+    def __init__(self, stretch_s: float = MOTION_STRETCH_S) -> None:
+        self.stretch_s = stretch_s
+        self.params = tuple(MOTIONS.values())
+        self._state = next(iter(MOTIONS))
+
+    def reset(self) -> None:
+        self._state = next(iter(MOTIONS))
+
+    @property
+    def state(self) -> str:
+        return self._state
+
+    def decide(self, obs: Any) -> MotionCommand:
+        names = list(MOTIONS)
+        k = min(int(obs.time_s // self.stretch_s), len(names) - 1)
+        self._state = names[k]
+        return MOTIONS[names[k]]
+
+
+def _sequence_text() -> str:
+    duration = MOTION_STRETCH_S * len(MOTIONS)
+    return _EMPTY.format(name="motion sequence").replace(
+        "duration_s = 4.0", f"duration_s = {duration}"
+    )
+
+
+def sequence_run() -> Run:
+    """Walk every motion of :data:`MOTIONS` in turn, without stopping (Fig. 10, continuous)."""
+    sc = parse_scenario(_sequence_text(), "motion:sequence")
+    return Run(sc, Simulation(sc, MotionSequence()).run())
+
+
 FIGURE_STEMS = (
     "fig08_scenes_3d",
     "fig09_trajectories",
     "fig10_joint_angles",
+    "fig10_joint_angles_continuous",
     "fig11_joint_velocities",
     "fig12_feet_x",
     "footfall",
@@ -476,6 +558,9 @@ FIGURE_STEMS = (
     "tracking",
     "sensors",
     "map",
+    "fig4-tuning-loop",
+    "fig5-flowchart-iwa-paper",
+    "fig5-flowchart-iwa",
 )
 """The files :func:`make_figures` writes (with ``.png`` or ``.svg``), in order."""
 
@@ -483,6 +568,13 @@ FIGURE_STEMS = (
 def _logged_run(path: Path, key: str) -> Run:
     """The run a saved log holds, refused if it is not the run ``key`` names."""
     log = SimLog.load(path)
+    if key == MOTION_SEQUENCE_RUN:
+        if log.scenario_name != "motion sequence" or log.scenario_text != _sequence_text():
+            raise InputError(
+                f"{path}: this log is not hexakit's run of the motion sequence; "
+                "--from-logs reads the logs/ folder that `hexakit figures` writes"
+            )
+        return Run(parse_scenario(log.scenario_text, f"log:{key}", robot_radius(log.geometry)), log)
     motion = key.startswith("motion-")
     scene = "multi" if key == NAVIGATOR_RUN else key
     want = key[7:].replace("-", " ") if motion else scene
@@ -514,7 +606,12 @@ def make_figures(
     """
     out_dir = Path(out)
     tell = progress if progress is not None else (lambda msg: None)
-    names = [*SCENES, *(f"motion-{m.replace(' ', '-')}" for m in MOTIONS), NAVIGATOR_RUN]
+    names = [
+        *SCENES,
+        *(f"motion-{m.replace(' ', '-')}" for m in MOTIONS),
+        NAVIGATOR_RUN,
+        MOTION_SEQUENCE_RUN,
+    ]
     runs: dict[str, Run] = {}
     logs_dir = out_dir / "logs"
     ext = "svg" if svg else "png"
@@ -532,6 +629,8 @@ def make_figures(
         tell(f"run {key}")
         if from_logs is not None:
             runs[key] = _logged_run(Path(from_logs) / f"{key}.npz", key)
+        elif key == MOTION_SEQUENCE_RUN:
+            runs[key] = sequence_run()
         elif key.startswith("motion-"):
             runs[key] = motion_run(key[7:].replace("-", " "))
         elif key == NAVIGATOR_RUN:
@@ -550,6 +649,10 @@ def make_figures(
         ("fig08_scenes_3d", lambda: fig8_scenes_3d(scenes)),
         ("fig09_trajectories", lambda: fig9_trajectories(scenes)),
         ("fig10_joint_angles", lambda: fig10_joint_angles(motions)),
+        (
+            "fig10_joint_angles_continuous",
+            lambda: fig10_joint_angles_continuous(runs[MOTION_SEQUENCE_RUN].log),
+        ),
         ("fig11_joint_velocities", lambda: fig11_joint_velocities(multi)),
         ("fig12_feet_x", lambda: fig12_feet_x(multi)),
         ("footfall", lambda: footfall(multi)),
@@ -557,6 +660,8 @@ def make_figures(
         ("tracking", lambda: tracking(multi)),
         ("sensors", lambda: sensors(multi)),
         ("map", lambda: map_figure(runs[NAVIGATOR_RUN])),
+        ("fig4-tuning-loop", tuning_loop),
+        *((stem, lambda f=f: f) for stem, f in iwa_flowcharts().items()),
     ]
     written = []
     for stem, make in jobs:
@@ -572,6 +677,7 @@ __all__ = [
     "fig8_scenes_3d",
     "fig9_trajectories",
     "fig10_joint_angles",
+    "fig10_joint_angles_continuous",
     "fig11_joint_velocities",
     "fig12_feet_x",
     "footfall",
@@ -579,6 +685,7 @@ __all__ = [
     "motion_run",
     "scene_run",
     "sensors",
+    "sequence_run",
     "stability",
     "tracking",
 ]

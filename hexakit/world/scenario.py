@@ -94,7 +94,7 @@ from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, distance_to,
 from hexakit.world.sensors import SensorMount, paper_layout
 from hexakit.world.world import ARENA_WALL_HALF_M, Arena
 
-BUILTIN_SCENARIOS = ("front", "front-right", "front-left", "multi")
+BUILTIN_SCENARIOS = ("front", "front-right", "front-left", "multi", "confined")
 
 MAX_NAME_CHARS = 120
 """The longest scenario name."""
