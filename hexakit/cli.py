@@ -9,7 +9,8 @@
                 [--log out.npz] [--csv out.csv] [--json]
     hexakit run --from-log out.npz    run again exactly as the log says it was made
     hexakit controllers               the registered controllers, one line each
-    hexakit figures [--out DIR] [--from-logs DIR] [--svg]   the paper's Fig. 8-12 and more
+    hexakit figures [--out DIR] [--from-logs DIR] [--svg]   the paper's Fig. 4-12 and more
+    hexakit report [--out DIR] [--seed N] [--jobs J] [--quick]   the reproduction report
     hexakit animate SCENARIO OUT.gif [--3d] [--fps F] [--speedup K]
     hexakit board [--scenario NAME|FILE]   the interactive command board (needs a display)
 
@@ -593,6 +594,36 @@ def _figures(args: argparse.Namespace) -> str:
     return "\n".join(["wrote:", *(f"  {shown(f, 200)}" for f in files)])
 
 
+def _report(args: argparse.Namespace) -> str:
+    from hexakit.files import output_folder
+
+    out = output_folder(args.out, "report --out", create=False)  # before any simulation
+    import hexakit.report as report
+    from hexakit.iwa.registry import controller_names
+
+    bar = None
+    tell = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+
+        runs = len(report.SCENES) * len(controller_names())
+        bar = tqdm(total=runs + 3, desc="report", leave=False)  # runs, motions, tuning, figures
+
+        def tell(msg: str) -> None:
+            bar.set_postfix_str(msg)
+            bar.update(1)
+
+    command = " ".join(["hexakit report", *args.argv_shown[1:]])
+    try:
+        made = report.make_report(
+            out, quick=args.quick, seed=args.seed, jobs=args.jobs, progress=tell, command=command
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    return "\n".join(["wrote:", *(f"  {shown(f, 200)}" for f in made.files)])
+
+
 def _animate(args: argparse.Namespace) -> str:
     import shutil
 
@@ -879,6 +910,28 @@ def build_parser() -> argparse.ArgumentParser:
     p_fig.add_argument("--svg", action="store_true", help="SVG instead of PNG")
     p_fig.set_defaults(run=_figures)
 
+    p_report = sub.add_parser(
+        "report",
+        help="run the paper's scenes and motions; write report.md: each claim, hexakit's "
+        "number or figure, and a verdict",
+    )
+    p_report.add_argument("--out", default="report", help="output folder")
+    p_report.add_argument(
+        "--seed", type=_whole("--seed", minimum=0, maximum=MAX_SEED), default=0, help="random seed"
+    )
+    p_report.add_argument(
+        "--jobs",
+        type=_whole("--jobs", minimum=1, maximum=256),
+        default=min(2, os.cpu_count() or 1),
+        help="processes for the scene runs",
+    )
+    p_report.add_argument(
+        "--quick",
+        action="store_true",
+        help="cut every run to a few seconds and tune token-wise (a smoke test, not the report)",
+    )
+    p_report.set_defaults(run=_report)
+
     p_anim = sub.add_parser(
         "animate", help="animate a scenario's run to a GIF (or MP4 with ffmpeg)"
     )
@@ -945,7 +998,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_USAGE
         run: Callable[[argparse.Namespace], str] = args.run
         try:
-            if args.command in ("figures", "animate", "board", "bench"):
+            if args.command in ("figures", "animate", "board", "bench", "report"):
                 _matplotlib_backend_ok()
             text = run(args)
         except HexakitError as exc:

@@ -533,17 +533,19 @@ class MotionSequence:
         return MOTIONS[names[k]]
 
 
-def _sequence_text() -> str:
-    duration = MOTION_STRETCH_S * len(MOTIONS)
+def _sequence_text(stretch_s: float = MOTION_STRETCH_S) -> str:
+    duration = stretch_s * len(MOTIONS)
     return _EMPTY.format(name="motion sequence").replace(
         "duration_s = 4.0", f"duration_s = {duration}"
     )
 
 
-def sequence_run() -> Run:
-    """Walk every motion of :data:`MOTIONS` in turn, without stopping (Fig. 10, continuous)."""
-    sc = parse_scenario(_sequence_text(), "motion:sequence")
-    return Run(sc, Simulation(sc, MotionSequence()).run())
+def sequence_run(stretch_s: float | None = None) -> Run:
+    """Walk every motion of :data:`MOTIONS` in turn, each for ``stretch_s`` (default
+    :data:`MOTION_STRETCH_S`), without stopping (Fig. 10, continuous)."""
+    s = MOTION_STRETCH_S if stretch_s is None else stretch_s
+    sc = parse_scenario(_sequence_text(s), "motion:sequence")
+    return Run(sc, Simulation(sc, MotionSequence(s)).run())
 
 
 FIGURE_STEMS = (
