@@ -128,3 +128,63 @@ def test_the_go_to_goal_baseline_collides_where_the_iwa_does_not() -> None:
     sc = load_scenario("front")
     log = Simulation(sc, controller_for(sc, "go-to-goal")).run(30.0)
     assert metrics(log)["collisions"] >= 1
+
+
+def _story(events: list) -> list[tuple[str, str]]:  # type: ignore[type-arg]
+    """Each (rule, mode entered) the first time it happens, in order."""
+    from hexakit.report import _firsts
+
+    return _firsts([e._asdict() for e in events])
+
+
+def test_b_front_right_reverses_and_side_steps_away_from_the_right() -> None:
+    """Fig. 9(b): forward, backward (R1) and lateral (R3) movements, as the paper says:
+    assess, turn left (the right is nearer), walk back when too close, step left."""
+    _, events = run("front-right", "iwa-paper")
+    assert _story(events) == [
+        ("R2", "ASSESS"),
+        ("R2 assess", "TURN_LEFT"),
+        ("R2 done", "FORWARD"),
+        ("R1", "REVERSE"),
+        ("R1 done", "ASSESS"),
+        ("R3", "SIDESTEP_LEFT"),
+        ("R3 done", "FORWARD"),
+    ]
+    assert "SIDESTEP_RIGHT" not in {e.to_mode for e in events}  # it steps away from the right
+
+
+def test_c_front_left_mirrors_b() -> None:
+    from hexakit.report import mirrored
+
+    _, b = run("front-right", "iwa-paper")
+    _, c = run("front-left", "iwa-paper")
+    assert mirrored(_story(c)) == _story(b)
+    assert ("R1", "REVERSE") in _story(c) and ("R3", "SIDESTEP_RIGHT") in _story(c)
+    assert "SIDESTEP_LEFT" not in {e.to_mode for e in c}
+
+
+def test_b_is_no_longer_a_itself() -> None:
+    """The issue's finding: (b)'s path was (a)'s, the right obstacle never mattered."""
+    a, _ = run("front", "iwa-paper")
+    b, _ = run("front-right", "iwa-paper")
+    n = min(len(a.t), len(b.t))
+    assert not np.allclose(a.pose[:n, :2], b.pose[:n, :2])
+
+
+def test_confined_iwa_paper_does_not_escape_and_iwa_does() -> None:
+    """The paper's §5 limit: in front, right and left at once. The paper's rules assess
+    and turn inside the U again and again for the whole run; the extended IWA's boundary following
+    and no-progress escape (B1, B2) get out and reach the goal."""
+    from hexakit.report import escape_time_s
+
+    sc = load_scenario("confined")
+    paper_log, paper_events = run("confined", "iwa-paper")
+    iwa_log, _ = run("confined", "iwa")
+    assert escape_time_s(paper_log, sc) is None
+    assert metrics(paper_log)["collisions"] == 0
+    turns = [e for e in paper_events if e.to_mode.startswith("TURN_")]
+    assert len(turns) >= 10  # it keeps assessing and turning, and never gets out
+    t = escape_time_s(iwa_log, sc)
+    assert t is not None and t < 40.0  # measured 24.3 s
+    m = metrics(iwa_log)
+    assert m["reached_goal"] and m["collisions"] == 0

@@ -17,8 +17,7 @@ import pytest
 
 from hexakit.iwa import IWA, Observation, PaperIWA
 from hexakit.iwa.paper import Mode, Transition, TransitionError, rule_of
-from hexakit.sim import Simulation, controller_for
-from hexakit.world import load_scenario
+from tests.iwa.test_scenes import run
 
 NAMES = ("front", "R1", "R2", "R3", "L1", "L2", "L3")
 GOAL = (3.0, 0.0, 0.25)
@@ -113,9 +112,7 @@ def test_a_change_outside_the_table_is_refused() -> None:
 @pytest.mark.parametrize("controller", ["iwa-paper", "iwa"])
 @pytest.mark.parametrize("scene", ["front-right", "confined"])
 def test_the_scenes_events_are_rows_of_the_table(scene: str, controller: str) -> None:
-    sc = load_scenario(scene)
-    c = controller_for(sc, controller)
-    log = Simulation(sc, c).run()
+    log, _ = run(scene, controller)  # shared with test_scenes (same worker: run once)
     assert log.events
-    table = rows(type(c).TRANSITIONS)
+    table = rows((PaperIWA if controller == "iwa-paper" else IWA).TRANSITIONS)
     assert {(e["from_mode"], e["to_mode"], rule_of(e["cause"])) for e in log.events} <= table

@@ -144,9 +144,14 @@ def test_cli_figures_writes_every_file(tmp_path: Path) -> None:
         "tracking.png",
         "sensors.png",
         "map.png",
+        "fig10_joint_angles_continuous.png",
+        "fig4-tuning-loop.png",
+        "fig5-flowchart-iwa-paper.png",
+        "fig5-flowchart-iwa.png",
     }
     assert names == {f"{stem}.png" for stem in figs.FIGURE_STEMS}
-    assert len(list((tmp_path / "logs").glob("*.npz"))) == 9  # 4 scenes, 4 motions, navigator
+    # 4 scenes, 4 motions, the navigator's run, the motions in one run
+    assert len(list((tmp_path / "logs").glob("*.npz"))) == 10
     again = subprocess.run(  # and back from those logs, without simulating
         [sys.executable, "-m", "hexakit.cli", "figures", "--out", str(tmp_path / "again")]
         + ["--from-logs", str(tmp_path / "logs")],
