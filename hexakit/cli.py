@@ -922,8 +922,8 @@ def build_parser() -> argparse.ArgumentParser:
     p_report.add_argument(
         "--jobs",
         type=_whole("--jobs", minimum=1, maximum=256),
-        default=min(2, os.cpu_count() or 1),
-        help="processes for the scene runs",
+        default=None,
+        help="processes for the scene runs (default: 2, or 1 on a machine with one core)",
     )
     p_report.add_argument(
         "--quick",

@@ -18,6 +18,7 @@ Everything here is SI (m, s, rad); degrees only in the figures' axes.
 from __future__ import annotations
 
 import math
+import os
 import platform
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -72,6 +73,8 @@ IMAGES = (
     "fig10-continuous",
 )
 """The PNGs written beside ``report.md``."""
+DEFAULT_JOBS = min(2, os.cpu_count() or 1)
+"""Processes for the scene runs unless told (two: the report is timed on two cores)."""
 
 
 # ------------------------------------------------------------------ the runs
@@ -505,7 +508,7 @@ def make_report(
     *,
     quick: bool = False,
     seed: int = 0,
-    jobs: int = 1,
+    jobs: int | None = None,
     progress: Callable[[str], None] | None = None,
     command: str = "hexakit report",
 ) -> Report:
@@ -520,13 +523,14 @@ def make_report(
         Cut every run to :data:`QUICK_DURATION_S` and tune with :data:`QUICK_TUNING`.
     seed : int
         The runs' and the tuning's seed (>= 0).
-    jobs : int
-        Processes for the scene runs (1: in this process).
+    jobs : int, optional
+        Processes for the scene runs (1: in this process); default :data:`DEFAULT_JOBS`.
     progress : callable, optional
         Called with a short message before each step (a progress bar).
     """
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError(f"report: the seed must be a whole number >= 0, got {seed!r}")
+    jobs = DEFAULT_JOBS if jobs is None else jobs
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"report: jobs must be a whole number >= 1, got {jobs!r}")
     from hexakit.control import stance_load_torque
