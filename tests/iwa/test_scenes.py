@@ -188,3 +188,10 @@ def test_confined_iwa_paper_does_not_escape_and_iwa_does() -> None:
     assert t is not None and t < 40.0  # measured 24.3 s
     m = metrics(iwa_log)
     assert m["reached_goal"] and m["collisions"] == 0
+    from hexakit.iwa import IWA, PaperIWA
+    from hexakit.iwa.paper import rule_of
+
+    for log, cls in ((paper_log, PaperIWA), (iwa_log, IWA)):  # every change is in the table
+        rows = {(t.from_mode.value, t.to_mode.value, t.rule) for t in cls.TRANSITIONS}
+        seen = {(e["from_mode"], e["to_mode"], rule_of(e["cause"])) for e in log.events}
+        assert seen and seen <= rows

@@ -110,9 +110,9 @@ def test_a_change_outside_the_table_is_refused() -> None:
 
 
 @pytest.mark.parametrize("controller", ["iwa-paper", "iwa"])
-@pytest.mark.parametrize("scene", ["front-right", "confined"])
+@pytest.mark.parametrize("scene", ["front-right", "front-left"])
 def test_the_scenes_events_are_rows_of_the_table(scene: str, controller: str) -> None:
-    log, _ = run(scene, controller)  # shared with test_scenes (same worker: run once)
+    log, _ = run(scene, controller)  # shared with test_scenes (on one worker: run once)
     assert log.events
     table = rows((PaperIWA if controller == "iwa-paper" else IWA).TRANSITIONS)
     assert {(e["from_mode"], e["to_mode"], rule_of(e["cause"])) for e in log.events} <= table
