@@ -554,11 +554,15 @@ def make_report(
             output_file(path, "report --out")
     controllers = controller_names()
     duration = QUICK_DURATION_S if quick else None
-    tasks = [
-        (scene, ctrl, seed, duration, ctrl in ("iwa-paper", "iwa"))
-        for ctrl in controllers
-        for scene in SCENES
-    ]
+    length = {s: load_scenario(s).duration_s for s in SCENES}
+    tasks = sorted(  # the longest scenes first: the pool's last task is a short one
+        (
+            (scene, ctrl, seed, duration, ctrl in ("iwa-paper", "iwa"))
+            for ctrl in controllers
+            for scene in SCENES
+        ),
+        key=lambda task: -length[task[0]],
+    )
     runs: dict[tuple[str, str], SceneRun] = {}
     if jobs == 1:
         for task in tasks:
