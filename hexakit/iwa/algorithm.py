@@ -1,6 +1,6 @@
 """The extended Intelligent Walking Algorithm (``iwa``): the paper's rules, plus what §5 lacks.
 
-It is :class:`~hexakit.iwa.paper.PaperIWA` (rules R0-R4, read that file first) with four
+It is :class:`~hexakit.iwa.paper.PaperIWA` (rules R0-R4, read that file first) with five
 additions, each behind its own switch in :class:`IWAParams`, so that turning one off is
 an ablation (``--param loop_detection=false``). With every switch off it is the paper's
 algorithm, decision for decision.
@@ -36,12 +36,20 @@ The priority rules are :meth:`PaperIWA._priority`'s, in the paper's order, with 
 R0: goal reached, no progress, too close (R1), blocked ahead (R2). Every change of mode
 is a :class:`~hexakit.iwa.interface.ModeEvent` in :attr:`IWA.events`, cause included.
 
-Body-height change (the paper's R5, "combined with changes of body height") waits for a
-world with obstacle heights the sensors can tell apart; it has no switch yet.
+  B5  ``body_height`` (the paper's "combined with changes of body height"): before the
+      rules, the forward beams at several heights (:mod:`hexakit.iwa.heights`) tell what
+      is ahead. Rising ground is not an obstacle: the rules do not see it. Something low
+      with a free beam above it is stepped over (a higher swing); an overhang with room
+      for the crouched robot below it is crouched under (a lower body); either posture
+      holds until the robot is past it. Anything else the body would hit (a bar under
+      the planar sensors, say) is the front reading the rules act on, and is gone
+      around. Posture changes are events too (STAND, STEP, CROUCH; rule ``B5``).
+      Without the height beams (``[sensors] extra_front = false``) B5 changes nothing.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -51,7 +59,8 @@ from hexakit.errors import InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.boundary import follow_boundary, goal_direction_clear
 from hexakit.iwa.goal import goal_distance, heading_error
-from hexakit.iwa.interface import Observation
+from hexakit.iwa.heights import HeightParams, Posture, assess, forward_beams
+from hexakit.iwa.interface import ModeEvent, Observation
 from hexakit.iwa.limits import GAIT_LIMITS, WALKING
 from hexakit.iwa.paper import (
     Decision,
@@ -117,7 +126,9 @@ class IWAParams(IWAPaperParams):
 
     Attributes
     ----------
-    boundary_following, no_progress_escape, rear_aware_reversing, loop_detection : bool
+    boundary_following, no_progress_escape, rear_aware_reversing, loop_detection, body_height : bool
+        The switches of B1-B5 (module docstring); B5's own settings are
+        :class:`~hexakit.iwa.heights.HeightParams`'.
         The switches of B1, B2, B3 and B4 (module docstring). B4 needs B1.
     follow_distance_m : float, m
         B1: side reading kept while following (0.35 m: between Dsmin and the range, about
@@ -175,6 +186,7 @@ class IWAParams(IWAPaperParams):
     no_progress_escape: bool = True
     rear_aware_reversing: bool = True
     loop_detection: bool = True
+    body_height: bool = True
     follow_distance_m: float = 0.35
     follow_speed_mps: float = WALKING.follow_speed_mps
     follow_gain_radps_per_m: float = 3.0
@@ -302,9 +314,64 @@ class IWA(PaperIWA):
     memory: ExtendedMemory
 
     TRANSITIONS: ClassVar[tuple[Transition, ...]] = IWA_TRANSITIONS
+    POSTURES: ClassVar[tuple[tuple[str, str, str, str], ...]] = (
+        ("STAND", "STEP", "B5 low", "something low, a free beam above it"),
+        ("STAND", "CROUCH", "B5 overhang", "an overhang, room for the crouched robot below"),
+        ("STEP", "STAND", "B5 past", "hold_past_m beyond it, or something else ahead"),
+        ("CROUCH", "STAND", "B5 past", "hold_past_m beyond it, or something else ahead"),
+        ("STEP", "CROUCH", "B5 overhang", "an overhang right after something low"),
+        ("CROUCH", "STEP", "B5 low", "something low right after an overhang"),
+    )
+    """B5's changes of posture (from, to, rule, condition): beside the modes, not one."""
+
+    def reset(self) -> None:
+        """Forget the run (modes, events, and B5's posture)."""
+        super().reset()
+        self.heights = HeightParams()
+        self.posture = Posture(self.heights)
 
     def _new_memory(self) -> ExtendedMemory:
         return ExtendedMemory()
+
+    # ------------------------------------------------------------- B5: heights
+    def decide(self, obs: Observation) -> MotionCommand:
+        """One decision; with B5, heights are read first and the posture commanded."""
+        if not self.params.body_height:
+            return super().decide(obs)
+        seen = self._read_heights(obs)
+        command = super().decide(seen)
+        return dataclasses.replace(
+            command,
+            height=command.height + self.posture.height_offset_m(),
+            step_height=self.posture.step_height_m(),
+        )
+
+    def _read_heights(self, obs: Observation) -> Observation:
+        """B5: what is ahead, the posture for it, and the front reading the rules get."""
+        if "front" not in obs.sensor_names or all(s.planar for s in obs.sensors):
+            return obs  # no height beams: nothing to read
+        beams = forward_beams(
+            obs.sensor_names, obs.distances, obs.sensors, self.posture.height_offset_m()
+        )
+        ahead = assess(beams, self.heights)
+        before = self.posture.kind
+        change = self.posture.update(ahead, obs.pose)
+        if change is not None:
+            rule = {"step": "B5 low", "crouch": "B5 overhang", "stand": "B5 past"}[change[0]]
+            self.events.append(
+                ModeEvent(obs.time_s, before.upper(), change[0].upper(), f"{rule}: {change[1]}")
+            )
+        i = obs.sensor_names.index("front")
+        front = float(obs.distances[i])
+        if ahead.kind == "ground":
+            front = obs.sensors[i].range_m  # rising ground: walk on
+        elif not self.posture.passable(ahead):
+            front = min(front, ahead.distance_m)  # what the body would hit, to go around
+        if front == float(obs.distances[i]):
+            return obs
+        distances = obs.distances.copy()
+        distances[i] = front
+        return dataclasses.replace(obs, distances=distances)
 
     def _handler(self, mode: Mode) -> Callable[[Observation], Decision]:
         if mode in (Mode.FOLLOW_LEFT, Mode.FOLLOW_RIGHT):

@@ -73,14 +73,15 @@ def goal_direction_clear(obs: Observation, clear_m: float) -> bool:
     Each sensor whose cone (``SensorInfo.cone_rad`` about ``bearing_rad``, body frame)
     holds the goal's bearing must read at least min(``clear_m``, goal distance). No
     sensor covering that bearing (the rear quarter without a rear sensor) is not clear:
-    nothing says so. The geometry is the observation's
-    (:meth:`~hexakit.iwa.interface.Observation.sensor_geometry`).
+    nothing says so. The geometry is the observation's planar sensors'
+    (:meth:`~hexakit.iwa.interface.Observation.planar`).
     """
     err = heading_error(obs)
     need = min(clear_m, goal_distance(obs))
+    planar = obs.planar()
     covering = [
         d
-        for s, d in zip(obs.sensor_geometry(), obs.distances, strict=True)
+        for s, d in zip(planar.sensor_geometry(), planar.distances, strict=True)
         if abs(math.remainder(err - s.bearing_rad, math.tau)) <= 0.5 * s.cone_rad + 1e-9
     ]
     return bool(covering) and min(covering) >= need

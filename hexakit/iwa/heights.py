@@ -42,7 +42,14 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
+from numpy.typing import NDArray
+
 from hexakit.errors import InputError
+from hexakit.iwa.interface import SensorInfo
+from hexakit.iwa.limits import POSTURE_LIMITS
+
+FloatArray = NDArray[np.float64]
 
 FORWARD_BEARING_RAD = math.radians(15.0)
 """A beam whose centre is within this of the body's +x looks ahead."""
@@ -94,7 +101,9 @@ class HeightParams:
     max_slope_deg : float, deg
         The steepest rising ground the robot walks on.
     max_step_m : float, m
-        The highest swing the gait can make (and so the highest obstacle stepped over).
+        The highest swing the gait can make (and so the highest obstacle stepped over);
+        default :data:`~hexakit.iwa.limits.POSTURE_LIMITS`, as ``robot_top_m`` and
+        ``max_crouch_m``.
     step_margin_m : float, m
         The swing clears a proven top by this.
     robot_top_m : float, m
@@ -108,14 +117,14 @@ class HeightParams:
         was first seen.
     """
 
-    look_ahead_m: float = 0.45
+    look_ahead_m: float = 0.6
     ground_tolerance_m: float = 0.02
     max_slope_deg: float = 15.0
-    max_step_m: float = 0.06
-    step_margin_m: float = 0.015
-    robot_top_m: float = 0.138
-    max_crouch_m: float = 0.03
-    crouch_margin_m: float = 0.005
+    max_step_m: float = POSTURE_LIMITS.max_step_m
+    step_margin_m: float = 0.005
+    robot_top_m: float = POSTURE_LIMITS.robot_top_m
+    max_crouch_m: float = POSTURE_LIMITS.max_crouch_m
+    crouch_margin_m: float = 0.0
     hold_past_m: float = 0.45
 
     def __post_init__(self) -> None:
@@ -132,35 +141,30 @@ class HeightParams:
 
 def forward_beams(
     names: tuple[str, ...],
-    readings: object,
-    sensors: tuple[object, ...],
+    readings: FloatArray,
+    sensors: tuple[SensorInfo, ...],
     height_offset_m: float = 0.0,
 ) -> list[Beam]:
     """The beams among ``sensors`` that look ahead, with their readings.
 
-    ``sensors`` are :class:`~hexakit.iwa.interface.SensorInfo` (name, bearing, x, height,
-    tilt, range), ``readings`` the observation's array in the order of ``names``. The
-    sensors ride on the body: ``height_offset_m`` (the body's commanded height offset)
-    is added to each mount height.
+    ``sensors`` are the observation's :class:`~hexakit.iwa.interface.SensorInfo`,
+    ``readings`` its distances in the order of ``names``. The sensors ride on the body:
+    ``height_offset_m`` (the body's commanded height offset, m) is added to each mount
+    height.
     """
-    values = [float(r) for r in readings]  # type: ignore[attr-defined]
     index = {n: i for i, n in enumerate(names)}
-    out = []
-    for s in sensors:
-        name = s.name  # type: ignore[attr-defined]
-        if name not in index or abs(s.bearing_rad) > FORWARD_BEARING_RAD:  # type: ignore[attr-defined]
-            continue
-        out.append(
-            Beam(
-                name,
-                s.x_m,  # type: ignore[attr-defined]
-                s.height_m + height_offset_m,  # type: ignore[attr-defined]
-                s.tilt_rad,  # type: ignore[attr-defined]
-                s.range_m,  # type: ignore[attr-defined]
-                values[index[name]],
-            )
+    return [
+        Beam(
+            s.name,
+            s.x_m,
+            s.height_m + height_offset_m,
+            s.tilt_rad,
+            s.range_m,
+            float(readings[index[s.name]]),
         )
-    return out
+        for s in sensors
+        if s.name in index and abs(s.bearing_rad) <= FORWARD_BEARING_RAD
+    ]
 
 
 def _hit_point(b: Beam) -> tuple[float, float]:

@@ -11,6 +11,7 @@ positive from body +x; the world frame is the arena's, z up.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple, Protocol
@@ -44,6 +45,10 @@ class SensorInfo(NamedTuple):
     tilt_rad: float = 0.0
     """Pitch of the beam, rad, **positive down** (0: horizontal). A reading d hit at
     height ``height_m − d·sin(tilt_rad)`` and ``d·cos(tilt_rad)`` ahead of the mount."""
+    planar: bool = True
+    """True for the planar sensors (the paper's seven and the rear: level, at the
+    scenario's sensor height); False for the height beams (``front_low`` ...), which only
+    a controller that reads heights uses (:meth:`Observation.planar`)."""
 
 
 PAPER_SENSORS: tuple[SensorInfo, ...] = (
@@ -111,8 +116,25 @@ class Observation:
         paper = {s.name: s for s in PAPER_SENSORS}
         return tuple(paper[n]._replace(range_m=self.range_m) for n in self.sensor_names)
 
+    def planar(self) -> Observation:
+        """This observation with the planar sensors only (:attr:`SensorInfo.planar`).
+
+        What builds a 2D picture of the obstacles (the hit points, a map, boundary
+        following) reads these: a tilted beam's reading is not a distance in the plane,
+        and the height beams exist to tell what the planar ones cannot.
+        """
+        if not self.sensors or all(s.planar for s in self.sensors):
+            return self
+        keep = [i for i, s in enumerate(self.sensors) if s.planar]
+        return dataclasses.replace(
+            self,
+            distances=self.distances[keep],
+            sensor_names=tuple(self.sensor_names[i] for i in keep),
+            sensors=tuple(self.sensors[i] for i in keep),
+        )
+
     def hit_points(self, spread_rad: float | None = None) -> FloatArray:
-        """The points the sensors see, ``(k, 2)``, m, **world frame** (rows: hits only).
+        """The points the planar sensors see, ``(k, 2)``, m, **world frame** (rows: hits only).
 
         A reading below its sensor's range says something lies at that distance
         somewhere in the cone. With ``spread_rad`` None the hit is placed on the beam's
@@ -123,7 +145,8 @@ class Observation:
         x, y, yaw = self.pose
         c, s = math.cos(yaw), math.sin(yaw)
         pts = []
-        for info, d in zip(self.sensor_geometry(), self.distances, strict=True):
+        planar = self.planar()
+        for info, d in zip(planar.sensor_geometry(), planar.distances, strict=True):
             if d >= info.range_m - 1e-9:
                 continue
             n = 1 if not spread_rad else 1 + math.ceil(info.cone_rad / spread_rad)

@@ -101,3 +101,32 @@ class WalkingSpeeds:
 
 WALKING = WalkingSpeeds()
 """The default walking speeds (:class:`WalkingSpeeds`)."""
+
+
+@dataclass(frozen=True)
+class PostureLimits:
+    """How far the PhantomX's tripod gait can change its body height and its swing.
+
+    Measured through the whole loop (gait, IK, servos, contact) on flat ground by
+    ``python benchmarks/gait_limits.py``; the gait's docstring has the table.
+
+    Attributes
+    ----------
+    max_crouch_m : float, m
+        The most the body may be lowered and still walk: 2 cm (0.090 m above the ground),
+        where it walks at about a third of its speed (1.5 cm down it keeps its speed;
+        below 0.089 m it cannot walk).
+    max_step_m : float, m
+        The highest swing at the standing height: 4.6 cm at 0.1 m/s.
+    robot_top_m : float, m
+        The standing robot's top above the ground: its knees, 0.138 m in the neutral
+        stance (``robot_points`` of the PhantomX).
+    """
+
+    max_crouch_m: float = 0.02
+    max_step_m: float = 0.046
+    robot_top_m: float = 0.138
+
+
+POSTURE_LIMITS = PostureLimits()
+"""The PhantomX's posture limits (:class:`PostureLimits`)."""

@@ -312,7 +312,8 @@ class Navigator:
             # The grid starts large enough for the start, the goal and a margin round them.
             pts = np.array([obs.pose[:2], self._goal_xy])
             self.grid.ensure_points(np.array([pts.min(0) - 1.5, pts.max(0) + 1.5]))
-        update_from_readings(self.grid, obs.pose, self.cones(obs), obs.distances)
+        planar = obs.planar()  # the map is a plane: the height beams are not in it
+        update_from_readings(self.grid, obs.pose, self.cones(planar), planar.distances)
 
     def _cell(self, xy: tuple[float, float]) -> tuple[int, int]:
         a, b = self.grid.index_of(np.array(xy))
@@ -322,7 +323,7 @@ class Navigator:
         assert self._goal_xy is not None  # set by _map
         p = self.params
         self.grid.ensure_points(np.array([obs.pose[:2], self._goal_xy]))
-        reach = obs.range_m + max(c.x_m**2 + c.y_m**2 for c in self.cones(obs)) ** 0.5
+        reach = obs.range_m + max(c.x_m**2 + c.y_m**2 for c in self.cones(obs.planar())) ** 0.5
         rebuilt, changed = self.costmap.update(self.grid, obs.pose[:2], reach + self.grid.cell_m)
         start = self._cell((obs.pose[0], obs.pose[1]))
         if rebuilt or self.planner is None:

@@ -17,8 +17,9 @@ from hexakit.errors import InputError
 from hexakit.iwa.heights import Beam, HeightParams, Posture, assess
 
 X = 0.12
-TILT = math.atan2(0.10, 0.40)
-HORIZONTAL = {"front_step": 0.04, "front": 0.10, "front_head": 0.12, "front_high": 0.22}
+LOW_TILT = math.radians(10.0)  # front_low: meets flat ground 0.576 m out, its range
+UP_TILT = math.radians(-15.0)  # front_up
+HORIZONTAL = {"front_foot": 0.04, "front": 0.10, "front_crouch": 0.12, "front_high": 0.14}
 RANGE = 1.0
 
 
@@ -27,26 +28,34 @@ def trace(
     ramp: tuple[float, float] | None = None,
     offset: float = 0.0,
 ) -> list[Beam]:
-    """Beams against a box (near face s0 m ahead of the front edge, z from z0 to z1) or a
-    ramp (starting s0 m ahead, slope tan a), on flat ground; ``offset`` lowers the body."""
+    """The world helper's layout traced against a box (near face s0 m ahead of the front
+    edge, from z0 to z1, deep) or a ramp (from s0 m ahead, slope tan a) on flat ground;
+    ``offset`` moves the body (and its beams) up or down."""
+    layout = [
+        ("front_low", 0.10, LOW_TILT),
+        *((n, h, 0.0) for n, h in HORIZONTAL.items()),
+        ("front_up", 0.10, UP_TILT),
+    ]
     beams = []
-    for name, h, tilt in [("front_low", 0.10, TILT), *((n, h, 0.0) for n, h in HORIZONTAL.items())]:
+    for name, h, tilt in layout:
         h += offset
-        d = RANGE
-        if tilt > 0:
-            d = min(d, h / math.sin(tilt))  # flat ground
+        rng = min(RANGE, h / math.sin(tilt)) if tilt > 0 else RANGE
+        d = rng
         if box is not None:
             s0, z0, z1 = box
             z_at = h - s0 * math.tan(tilt)  # the beam's height at the face
             if z0 <= z_at <= z1:
                 d = min(d, s0 / math.cos(tilt))
+            elif z_at < z0 and tilt < 0:  # passes under the face, rises to the underside
+                d = min(d, (z0 - h) / math.tan(-tilt) / math.cos(tilt))
         if ramp is not None:
             s0, slope = ramp
             # beam z = h − s·tan(tilt) meets ground z = (s − s0)·slope
-            s = (h + s0 * slope) / (slope + math.tan(tilt))
-            if s > s0:
-                d = min(d, s / math.cos(tilt))
-        beams.append(Beam(name, X, h, tilt, RANGE, min(d, RANGE)))
+            if slope + math.tan(tilt) > 0:
+                s = (h + s0 * slope) / (slope + math.tan(tilt))
+                if s > s0:
+                    d = min(d, s / math.cos(tilt))
+        beams.append(Beam(name, X, h, tilt, rng, min(d, rng)))
     return beams
 
 
@@ -60,7 +69,7 @@ def test_a_wall_is_blocked_at_its_distance() -> None:
 
 
 def test_a_2cm_bar_is_stepped_over() -> None:
-    ahead = assess(trace(box=(0.36, 0.0, 0.02)))  # the tilted beam meets its face
+    ahead = assess(trace(box=(0.50, 0.0, 0.02)))  # the tilted beam meets its face
     assert ahead.kind == "low"
     assert ahead.bound_m == 0.04  # proven below the free 0.04 m beam
     posture = Posture(HeightParams())
@@ -79,13 +88,13 @@ def test_a_9cm_bar_is_gone_around() -> None:
 def test_a_table_is_crouched_under_and_the_crouch_holds_beneath_it() -> None:
     table = (0.30, 0.125, 0.4)
     ahead = assess(trace(box=table))
-    assert ahead.kind == "overhang" and ahead.bound_m == 0.12
+    assert ahead.kind == "overhang" and ahead.bound_m == 0.12  # front_crouch reads free
     posture = Posture(HeightParams())
     assert posture.update(ahead, (0.0, 0.0, 0.0)) == ("crouch", ahead.cause)
     down = posture.height_offset_m()
     assert -HeightParams().max_crouch_m <= down < 0
     assert HeightParams().robot_top_m + down < 0.125  # the crouched top passes under
-    # Crouched, the beams are lower: the 0.22 m beam still meets the table, nothing else.
+    # Crouched, the beams are lower: front_high and front_up still meet the table.
     seen = assess(trace(box=(0.1, 0.125, 0.4), offset=down))
     assert posture.passable(seen)
     posture.update(seen, (0.2, 0.0, 0.0))
@@ -96,7 +105,7 @@ def test_a_table_is_crouched_under_and_the_crouch_holds_beneath_it() -> None:
 
 
 def test_a_low_overhang_that_a_crouch_cannot_pass_is_blocked() -> None:
-    assert assess(trace(box=(0.30, 0.105, 0.4))).kind == "blocked"  # hits the 0.12 m beam
+    assert assess(trace(box=(0.30, 0.105, 0.4))).kind == "blocked"  # hits front_crouch
 
 
 def test_a_ramp_is_ground_not_an_obstacle() -> None:
@@ -121,7 +130,7 @@ def test_anything_the_body_would_hit_is_never_passable(s0: float, top: float) ->
 
 def test_something_else_blocking_ends_a_posture_at_once() -> None:
     posture = Posture(HeightParams())
-    posture.update(assess(trace(box=(0.36, 0.0, 0.02))), (0.0, 0.0, 0.0))
+    posture.update(assess(trace(box=(0.50, 0.0, 0.02))), (0.0, 0.0, 0.0))
     assert posture.kind == "step"
     assert posture.update(assess(trace(box=(0.3, 0.0, 0.3))), (0.05, 0.0, 0.0)) is not None
     assert posture.kind == "stand" and posture.step_height_m() is None
@@ -136,3 +145,17 @@ def test_bad_params_are_refused() -> None:
         HeightParams(look_ahead_m=0.0)
     with pytest.raises(InputError, match="max_slope_deg"):
         HeightParams(max_slope_deg=75.0)
+
+
+@given(st.floats(0.05, 0.7), st.floats(0.005, 0.035))
+def test_a_low_bar_is_never_gone_around(s0: float, top: float) -> None:
+    """Property: a bar below the foot beam is stepped over or not yet seen, never blocked."""
+    assert assess(trace(box=(s0, 0.0, top))).kind in ("clear", "low")
+
+
+@given(st.floats(0.05, 0.6), st.floats(0.125, 0.3))
+def test_an_overhang_over_the_crouched_robot_is_crouched_under_or_unseen(
+    s0: float, underside: float
+) -> None:
+    """Property: an overhang above the crouch beam is never taken for a wall."""
+    assert assess(trace(box=(s0, underside, 0.6))).kind in ("clear", "overhang")
