@@ -242,6 +242,10 @@ class HexapodGeometry:
         Height of the body frame above the ground in the neutral stance (> 0).
     body_mass_kg : float, kg
         Mass of the whole robot (> 0), carried by the stance legs.
+    body_thickness_m : float, metres
+        Thickness of the body (> 0), centred on the body frame's origin: with the outline,
+        the slab that obstacles meet (the PhantomX's two plates and the servos between
+        them, about 4 cm).
     """
 
     legs: tuple[LegGeometry, ...]
@@ -251,6 +255,7 @@ class HexapodGeometry:
     neutral_reach: float = 0.115
     standing_height: float = 0.11
     body_mass_kg: float = 1.8
+    body_thickness_m: float = 0.04
 
     def __post_init__(self) -> None:
         for name in ("legs", "mounts", "mount_yaw"):
@@ -297,6 +302,7 @@ class HexapodGeometry:
         object.__setattr__(self, "outline", outline)
         _check_length("HexapodGeometry.neutral_reach", self.neutral_reach)
         _check_length("HexapodGeometry.standing_height", self.standing_height)
+        _check_length("HexapodGeometry.body_thickness_m", self.body_thickness_m)
         _check_finite("HexapodGeometry.body_mass_kg", self.body_mass_kg)
         if self.body_mass_kg <= 0:
             raise GeometryError(

@@ -4,15 +4,21 @@ One gait tick (``SimConfig.gait_dt_s``, 100 Hz by default)::
 
     every sensor period:  readings = sensors.read(world)           (7,) m
                           command  = controller.decide(observation) MotionCommand
-    gait:      targets = gait.step(dt, command)        feet (6, 3) body frame + IK joints
+    gait:      targets = gait.step(dt, command, ground) feet (6, 3) body frame + IK joints
     control:   q, q̇    = joints.advance(targets, n)     PID + servo, n servo periods
+                                                        (gravity load on the supporting legs)
     FK:        feet    = robot_fk(q)                    the feet as the joints really are
-    odometry:  twist   = rigid 2D fit of the stance feet between this tick and the last
+    contact:   rest    = rest_on_ground(feet, pose, ground)   height, roll, pitch, support
+    odometry:  twist   = rigid 2D fit of the feet supporting at this tick and the last,
+                         seen from above (in the level heading frame)
     world:     world.step(twist, dt)                    pymunk: obstacles block the body
 
-The body moves because its stance feet push, computed from the joints as they really
-are (tracking error included), not because the command says so. Height, roll and pitch
-of the body come from the plane through the stance feet. Every rate is fixed; a run
+The body moves because its supporting feet push, computed from the joints as they
+really are (tracking error included), not because the command says so. Which feet
+support it, and its height, roll and pitch, come from the feet and the ground under
+them (:mod:`hexakit.kinematics.contact`): a rigid body rests on its lowest feet that hold
+the centre of mass, whatever the gait's stance flags say. The ground is the scenario's
+terrain (:meth:`Simulation._ground_height`). Every rate is fixed; a run
 goes to the scenario's duration (or an optional step cap, :attr:`SimConfig.max_steps`)
 and ends early at the goal; its log says which (``stop_reason``) and how it was made
 (:meth:`Simulation.meta`), so that :func:`replay` repeats it exactly.
@@ -35,14 +41,16 @@ from numpy.typing import NDArray
 from hexakit import __version__
 from hexakit.control import JointBank, PIDGains, stance_load_torque
 from hexakit.errors import HexakitError, InputError, ScenarioError
-from hexakit.gait import GaitConfig, GaitGenerator, MotionCommand, gait_by_name, stability_margin
+from hexakit.gait import GaitConfig, GaitGenerator, MotionCommand, gait_by_name
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
-from hexakit.kinematics.body import robot_fk
+from hexakit.kinematics.body import robot_fk, rotation_rpy
+from hexakit.kinematics.contact import rest_on_ground
+from hexakit.kinematics.odometry import fit_rigid_2d
 from hexakit.mapping.grid import MapSnapshot
-from hexakit.simlog import BLOCK_TICKS, SimLog, metrics, save_outputs
+from hexakit.simlog import SimLog, metrics, save_outputs
 from hexakit.world import ProximitySensors, Scenario, World, load_scenario
 from hexakit.world.scenario import MAX_DURATION_S
 
@@ -50,6 +58,7 @@ __all__ = [
     "SimConfig",
     "SimLog",
     "Simulation",
+    "body_band",
     "controller_for",
     "fit_rigid_2d",
     "load",
@@ -188,52 +197,20 @@ def load(name_or_path: str | Path) -> Scenario:
     return scenario
 
 
-def fit_rigid_2d(before: FloatArray, after: FloatArray) -> tuple[float, float, float]:
-    """The planar motion of a body from points fixed in the world, seen before and after.
+def body_band(
+    geometry: HexapodGeometry, z_m: float, roll: float, pitch: float
+) -> tuple[float, float]:
+    """The body's z-extent (z_low, z_high), metres, world frame: its plate as a slab.
 
-    ``before`` and ``after`` are ``(k, 2+)`` positions (body frame, m) of the same k >= 2
-    world-fixed points (stance feet). Returns the body's displacement (dx, dy, dθ) in
-    its earlier frame: the least-squares rigid transform with ``before ≈ R·after + t``
-    (the 2D Kabsch solution). Plain floats: k is 3 or so, and numpy's overhead would
-    dominate.
+    The plate is the geometry's outline, ``body_thickness_m`` thick, centred on the body
+    origin at height ``z_m``, tilted by ``roll`` and ``pitch`` (rad); the band runs from its
+    lowest corner to its highest. An obstacle whose z-range misses it passes under or
+    over the body (the legs are the world's to check).
     """
-    a = [(float(p[0]), float(p[1])) for p in before]
-    b = [(float(p[0]), float(p[1])) for p in after]
-    k = len(a)
-    cax, cay = sum(p[0] for p in a) / k, sum(p[1] for p in a) / k
-    cbx, cby = sum(p[0] for p in b) / k, sum(p[1] for p in b) / k
-    sxx = sxy = 0.0
-    for (ax, ay), (bx, by) in zip(a, b, strict=True):
-        ax, ay, bx, by = ax - cax, ay - cay, bx - cbx, by - cby
-        sxx += bx * ax + by * ay
-        sxy += bx * ay - by * ax
-    theta = math.atan2(sxy, sxx)
-    c, s = math.cos(theta), math.sin(theta)
-    return cax - (c * cbx - s * cby), cay - (s * cbx + c * cby), theta
-
-
-def _body_height_roll_pitch(feet_body: FloatArray, stance: NDArray[np.bool_]) -> FloatArray:
-    """(T, 3) height above the ground [m], roll, pitch [rad] from the stance feet's plane.
-
-    A least-squares plane z = a·x + b·y + c through the stance feet (body frame) gives
-    pitch = atan(a), roll = −atan(b), height = −c / √(1 + a² + b²) (REP 103 signs).
-    """
-    w = stance.astype(np.float64)
-    x, y, z = feet_body[..., 0], feet_body[..., 1], feet_body[..., 2]
-    M = np.empty((len(w), 3, 3))
-    rhs = np.empty((len(w), 3))
-    cols = (x, y, np.ones_like(x))
-    for i in range(3):
-        for j in range(3):
-            M[:, i, j] = np.sum(w * cols[i] * cols[j], axis=1)
-        rhs[:, i] = np.sum(w * cols[i] * z, axis=1)
-    ok = w.sum(axis=1) >= 3
-    M[~ok] = np.eye(3)
-    rhs[~ok] = 0.0
-    a, b, c = np.linalg.solve(M, rhs[..., None])[..., 0].T
-    out = np.stack([-c / np.sqrt(1 + a * a + b * b), -np.arctan(b), np.arctan(a)], axis=-1)
-    out[~ok] = np.nan
-    return out
+    half = 0.5 * geometry.body_thickness_m
+    corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
+    z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
+    return float(z.min()), float(z.max())
 
 
 MAX_RESERVED_TICKS = 720_000
@@ -252,7 +229,7 @@ class _Columns:
         c = max(capacity, 1)
         self.n = 0
         self.t = np.empty(c)
-        self.pose = np.empty((c, 3))  # x, y, yaw
+        self.pose = np.empty((c, 6))  # x, y, z, roll, pitch, yaw
         self.twist = np.empty((c, 3))
         self.command = np.empty((c, 7))
         self.joint_target = np.empty((c, 6, 3))
@@ -264,6 +241,7 @@ class _Columns:
         self.state = np.empty(c, dtype=np.int16)
         self.clearance = np.empty(c)
         self.clipped = np.empty(c, dtype=bool)
+        self.margin = np.empty(c)
         self.state_names: dict[str, int] = {}
 
     _ARRAYS = (
@@ -280,6 +258,7 @@ class _Columns:
         "state",
         "clearance",
         "clipped",
+        "margin",
     )
 
     def _grow(self) -> None:
@@ -372,12 +351,20 @@ class Simulation:
             step_height_m=sc.gait.step_height_m,
         )
         self.gait = GaitGenerator(self.geometry, gait_cfg)
+        self.gait.reset(ground=self._walk_ground)  # the feet on the ground, the body level to it
         self.joints = JointBank(self.gains, servo_dt=cfg.servo_dt_s)
-        first = self.gait.step(cfg.gait_dt_s, MotionCommand.stop())
+        first = self.gait.step(cfg.gait_dt_s, MotionCommand.stop(), self._walk_ground)
         self.joints.reset(first.joints)
         self.brain.reset()
         self._feet_prev = robot_fk(self.joints.theta, self.geometry)
-        self._stance_prev = first.stance
+        rest = rest_on_ground(
+            self._feet_prev, self.world.pose, self._ground_height, com_body=gait_cfg.com_body_m
+        )
+        self._support_prev = rest.support
+        self._feet_prev = rest.feet_heading
+        self._attitude = (float(rest.roll), float(rest.pitch))
+        self.robot_band = body_band(self.geometry, float(rest.z_m), *self._attitude)
+        """The body's current z-extent (z_low, z_high), m, world frame (:func:`body_band`)."""
         self.command = MotionCommand.stop()
         self.readings = self.sensors.distances(self.world)
         self.tick = 0
@@ -412,6 +399,17 @@ class Simulation:
             sensors=self._sensor_info,
         )
 
+    def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        """The ground's height (m, world z) under world points (x, y): the one place the
+        loop asks where the ground is (the gait, the contact and the odometry use it)."""
+        return self.scenario.terrain.height_at(x, y)
+
+    def _walk_ground(self, xy: FloatArray) -> FloatArray:
+        """The gait's view of the ground: (k, 2) walking-frame xy → (k,) world z, m."""
+        x, y, yaw = self.world.pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        return self._ground_height(x + c * xy[:, 0] - s * xy[:, 1], y + s * xy[:, 0] + c * xy[:, 1])
+
     def step(self) -> bool:
         """One gait tick; False once the run is over (goal, duration or step cap)."""
         if self.done:
@@ -425,24 +423,40 @@ class Simulation:
             if snapshot is not None and self.time_s >= self._next_map_s - 1e-9:
                 self.maps.append(snapshot(self.time_s))
                 self._next_map_s = self.time_s + cfg.map_snapshot_s
-        out = self.gait.step(cfg.gait_dt_s, self.command)
-        load = (
-            stance_load_torque(out.joints, out.stance, self.geometry, self.geometry.body_mass_kg)
+        out = self.gait.step(cfg.gait_dt_s, self.command, self._walk_ground)
+        load = (  # the body's weight on the feet supporting it (as they were at the last tick)
+            stance_load_torque(
+                out.joints, self._support_prev, self.geometry, self.geometry.body_mass_kg
+            )
             if cfg.gravity_load
             else 0.0
         )
         res = self.joints.advance(out.joints, cfg.servo_substeps, load)
         feet = robot_fk(res.theta, self.geometry)
-        both = out.stance & self._stance_prev
+        # How the body rests on these feet (planar pose of the last tick: it moves < 2 mm).
+        rest = rest_on_ground(
+            feet,
+            self.world.pose,
+            self._ground_height,
+            attitude=self._attitude,
+            com_body=self.gait.config.com_body_m,
+        )
+        support = rest.support
+        self._attitude = (float(rest.roll), float(rest.pitch))
+        self.robot_band = body_band(self.geometry, float(rest.z_m), *self._attitude)
+        # ── here the world learns the body's height band (the world engineer's part):
+        #    self.world.set_robot_band(*self.robot_band)
+        both = support & self._support_prev
         if both.sum() >= 2:
-            dx, dy, dth = fit_rigid_2d(self._feet_prev[both], feet[both])
+            # In the heading frame (level): the body's planar motion, whatever its tilt.
+            dx, dy, dth = fit_rigid_2d(self._feet_prev[both], rest.feet_heading[both])
             twist = (dx / cfg.gait_dt_s, dy / cfg.gait_dt_s, dth / cfg.gait_dt_s)
         else:
             twist = (0.0, 0.0, 0.0)
         sub_dt = cfg.gait_dt_s / cfg.world_substeps
         for _ in range(cfg.world_substeps):
             self.world.step(twist, sub_dt)
-        self._feet_prev, self._stance_prev = feet, out.stance
+        self._feet_prev, self._support_prev = rest.feet_heading, support
         self.tick += 1
         self.time_s = self.tick * cfg.gait_dt_s
 
@@ -450,7 +464,7 @@ class Simulation:
         cols = self._cols
         k = cols.next_row()
         cols.t[k] = self.time_s
-        cols.pose[k] = (x, y, yaw)
+        cols.pose[k] = (x, y, float(rest.z_m), *self._attitude, yaw)
         cols.twist[k] = twist
         c = self.command
         cols.command[k] = (c.vx, c.vy, c.wz, c.height, c.roll, c.pitch, c.yaw)
@@ -458,7 +472,8 @@ class Simulation:
         cols.joint_angle[k] = res.theta
         cols.joint_velocity[k] = res.omega
         cols.feet_body[k] = feet
-        cols.stance[k] = out.stance
+        cols.stance[k] = support
+        cols.margin[k] = rest.margin_m
         cols.readings[k] = self.readings
         cols.state[k] = cols.state_code(self.brain.state)
         cols.clearance[k] = self.world.clearance()
@@ -540,24 +555,7 @@ class Simulation:
         T = cols.n
         if T == 0:
             raise HexakitError("the simulation has not been stepped yet: nothing to log")
-        xyyaw = cols.pose[:T]
         feet_body = cols.feet_body[:T]
-        stance = cols.stance[:T]
-        hrp = np.concatenate(
-            [
-                _body_height_roll_pitch(feet_body[i : i + BLOCK_TICKS], stance[i : i + BLOCK_TICKS])
-                for i in range(0, T, BLOCK_TICKS)
-            ]
-        )
-        pose = np.column_stack(
-            [xyyaw[:, 0], xyyaw[:, 1], hrp[:, 0], hrp[:, 1], hrp[:, 2], xyyaw[:, 2]]
-        )
-        margin = np.concatenate(
-            [
-                stability_margin(feet_body[i : i + BLOCK_TICKS], stance[i : i + BLOCK_TICKS])
-                for i in range(0, T, BLOCK_TICKS)
-            ]
-        )
         contacts = self.world.contacts
         events = list(getattr(self.brain, "events", ()))
         maps = list(self.maps)
@@ -569,19 +567,19 @@ class Simulation:
             scenario_text=self.scenario.text,
             goal=np.array(self.scenario.goal),
             t=cols.t[:T],
-            pose=pose,
+            pose=cols.pose[:T],
             twist=cols.twist[:T],
             command=cols.command[:T],
             joint_target=cols.joint_target[:T],
             joint_angle=cols.joint_angle[:T],
             joint_velocity=cols.joint_velocity[:T],
             feet_body=feet_body,
-            stance=stance,
+            stance=cols.stance[:T],
             readings=cols.readings[:T],
             sensor_names=np.array(self.sensors.names),
             controller_state=cols.states(),
             clearance=cols.clearance[:T],
-            stability_margin=margin,
+            stability_margin=cols.margin[:T],
             clipped=cols.clipped[:T],
             collisions=np.array([[c.time_s, c.x, c.y, c.obstacle] for c in contacts]).reshape(
                 -1, 4

@@ -7,6 +7,7 @@ turning, and yaw, pitch, roll or raise the body. The gait turns it into foot tar
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -16,6 +17,9 @@ from numpy.typing import NDArray
 from hexakit.errors import InputError
 
 FloatArray = NDArray[np.float64]
+
+MAX_STEP_HEIGHT_M = 0.1
+"""The highest step a command may ask for (m); the legs reach less (see the gait)."""
 
 
 @dataclass(frozen=True)
@@ -34,14 +38,24 @@ class MotionCommand:
     wz : float, rad/s
         Turn rate, counter-clockwise (left) positive.
     height : float, m
-        Body height above the standing height (+ up).
+        Body height above the *local ground*, as an offset from the geometry's standing
+        height (+ up): 0 stands at ``standing_height`` above the ground under the body
+        (on flat ground, as it always did); −0.03 crouches 3 cm.
     roll, pitch, yaw : float, rad
-        Body attitude relative to the walking frame (REP 103 roll-pitch-yaw).
+        Body attitude relative to the walking frame (REP 103 roll-pitch-yaw), on top of
+        the levelling to the ground.
+    step_height : float or None, m
+        Height of the swing apex above the ground (> 0, at most
+        :data:`MAX_STEP_HEIGHT_M`); None (the default) is the gait's configured
+        ``step_height_m``. Raise it to step over a low obstacle; the gait lowers it to
+        what the legs reach.
 
     Examples
     --------
     >>> MotionCommand.forward(0.1)
     MotionCommand(vx=0.1, vy=0.0, wz=0.0, height=0.0, roll=0.0, pitch=0.0, yaw=0.0)
+    >>> MotionCommand.forward(0.1).with_step_height(0.05).step_height
+    0.05
     >>> MotionCommand.turn_right(0.3).wz
     -0.3
     """
@@ -53,6 +67,7 @@ class MotionCommand:
     roll: float = 0.0
     pitch: float = 0.0
     yaw: float = 0.0
+    step_height: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("vx", "vy", "wz", "height", "roll", "pitch", "yaw"):
@@ -64,6 +79,27 @@ class MotionCommand:
             if not math.isfinite(value):
                 raise InputError(f"MotionCommand.{name} must be finite, got {value!r}")
             object.__setattr__(self, name, value)
+        h = self.step_height
+        if h is not None:
+            ok = isinstance(h, int | float) and not isinstance(h, bool) and math.isfinite(h)
+            if not (ok and 0 < h <= MAX_STEP_HEIGHT_M):
+                raise InputError(
+                    "MotionCommand.step_height must be None or a height in metres, > 0 and "
+                    f"<= {MAX_STEP_HEIGHT_M}, got {h!r}"
+                )
+            object.__setattr__(self, "step_height", float(h))
+
+    def __repr__(self) -> str:
+        """The fields, with ``step_height`` only when one is set."""
+        names = ("vx", "vy", "wz", "height", "roll", "pitch", "yaw")
+        text = ", ".join(f"{n}={getattr(self, n)!r}" for n in names)
+        if self.step_height is not None:
+            text += f", step_height={self.step_height!r}"
+        return f"MotionCommand({text})"
+
+    def with_step_height(self, step_height: float | None) -> MotionCommand:
+        """This command with another step height (m; None: the gait's own)."""
+        return dataclasses.replace(self, step_height=step_height)
 
     @property
     def twist(self) -> FloatArray:
@@ -113,7 +149,14 @@ class MotionCommand:
     def scaled(self, k: float) -> MotionCommand:
         """This command with its velocity (not its pose offsets) multiplied by ``k``."""
         return MotionCommand(
-            self.vx * k, self.vy * k, self.wz * k, self.height, self.roll, self.pitch, self.yaw
+            self.vx * k,
+            self.vy * k,
+            self.wz * k,
+            self.height,
+            self.roll,
+            self.pitch,
+            self.yaw,
+            self.step_height,
         )
 
 

@@ -2,14 +2,16 @@
 
 This is the "gait" box of the control loop (``shared/design.md``)::
 
-    MotionCommand ──► GaitGenerator.step(dt, command) ──► GaitOutput.feet (6, 3), body frame
-                                                           └─► kinematics.robot_ik → joints
+    MotionCommand ──► GaitGenerator.step(dt, command, ground, foothold_ok)
+                          ──► GaitOutput.feet (6, 3), body frame ──► kinematics.robot_ik → joints
 
 How the feet move
 -----------------
-The gait plans in the **walking frame**: the body frame of a level body at the
-standing height (the body frame without the command's pose offsets). The ground is the
-plane z = −standing_height there.
+The gait plans in the **walking frame**: level (z vertical), on the body's planar pose
+(x, y, yaw), its origin ``standing_height`` above the world's z = 0. On flat ground it is
+the body frame of the level standing robot, and the ground is the plane
+z = −standing_height there. On uneven ground the gait asks ``ground(xy)`` (walking-frame
+xy → the ground's world z) where the ground is; without it the ground is flat, z = 0.
 
 * **Stance.** A foot on the ground is fixed in the world, so in the walking frame it
   moves exactly opposite the body: by the SE(2) flow of the body twist, about the
@@ -19,26 +21,51 @@ plane z = −standing_height there.
   through the foot's neutral point at mid-stance, so that each stance stroke is centred
   on the neutral stance and the step length is speed × stance time.
 * **Swing.** The foot lifts in a *cycloid*: horizontally s(u) = u − sin(2πu)/(2π) of the
-  way to the touch-down point, vertically h·(1 − cos 2πu)/2, for swing progress u ∈ [0, 1].
-  Both have zero velocity at lift-off and touch-down: the foot leaves and lands
-  vertically at rest, without the impact a parabola or straight line gives, and its
-  acceleration stays bounded (the classic choice for walking machines). The horizontal
-  part tracks a *moving* target: each tick it covers the profile's share of the
-  remaining distance, capped at ``max_swing_speed_mps``; so a changed command bends the
-  path instead of making the foot jump.
+  way to the touch-down point (:func:`cycloid`), vertically from the lift-off height z₀
+  to the planned landing height z₁ as z₀ + (z₁ − z₀)·s(u) + H·(1 − cos 2πu)/2
+  (:func:`lift`), for swing progress u ∈ [0, 1]. z₁ is the ground under the touch-down
+  point when the foot lifts off, and H = h + |z₁ − z₀|/2 puts the apex (u = ½) the step
+  height h above the higher of the two. Every term has zero velocity at lift-off and
+  touch-down: the foot leaves and lands vertically at rest, without the impact a
+  parabola or straight line gives, and its acceleration stays bounded (the classic
+  choice for walking machines). The horizontal part tracks a *moving* target: each
+  tick it covers the profile's share of the remaining distance, capped at
+  ``max_swing_speed_mps``; so a changed command bends the path instead of making the
+  foot jump.
+* **Touch-down.** Swing ends when the foot meets the ground, not at a fixed time and
+  height: in the descent (u > ½) a foot at or below the ground under it lands there
+  (*early*, on a bump the plan did not know: the target moved, or the ground is not
+  what ``ground`` said at lift-off) and is in stance from then on. A foot still in the
+  air when its swing time is over (a hollow) keeps going down at
+  ``touchdown_speed_mps``, flowing with the ground horizontally (so at rest relative to
+  it), until it meets the ground (*late*) or is :data:`MAX_TOUCHDOWN_DEPTH` step heights
+  below the planned landing height, where the gait plants it and leaves to the contact
+  model (:mod:`hexakit.kinematics.contact`) whether it bears any load.
+* **Footholds.** Given ``foothold_ok(xy)`` (walking-frame xy → True where a foot may
+  stand), a foot lifting off checks its touch-down point and shortens the step along
+  the way from lift-off (to 3/4, 1/2, 1/4 of it, or back to the lift-off point) until
+  the point is allowed; the check is repeated when the command changes the target.
+* **Body height and levelling.** The body keeps the command's height above the *local
+  ground* (the least-squares plane through the gait's stance feet, at the body centre)
+  and levels itself to that plane: its roll and pitch follow the plane's, each limited to
+  ``max_level_rad``, with the command's own roll and pitch on top. Every pose change is
+  slewed, and a pose is applied only when its stability margin (the stance feet's
+  polygon and the centre of mass ``com_body_m``, projected along gravity) is positive;
+  otherwise the last safe pose is kept.
 
 Limits and clipping
 -------------------
 Step length follows the command. When a new command arrives, the generator checks the
 whole stance stroke and the swing apex of every leg against the leg's reach and joint
 limits (with margins; the stroke to 1.5 times its length, for transients) and scales
-the command's velocity down until they fit (pose
-offsets first, by their own factor). The scale is reported in :class:`GaitOutput`, and
-``clipped`` is True; an :class:`~hexakit.errors.UnreachableError` never escapes
-mid-walk. A last check each tick holds any target that a transient would still take
-outside the reach at its previous, reachable place. Velocities and pose offsets are
-slewed toward the command with bounded rates, so foot targets stay continuous whatever
-the command does.
+the command's velocity down until they fit (pose offsets first, by their own factor;
+a raised step height is lowered, by its own). The scale is reported in
+:class:`GaitOutput`, and ``clipped`` is True; an :class:`~hexakit.errors.UnreachableError`
+never escapes mid-walk. The check is made for flat ground: on a slope the body levels
+to the ground, so the feet sit where they would on the flat. A last check each tick
+holds any target that a transient (or rough ground) would still take outside the reach
+at its previous, reachable place. Velocities and pose offsets are slewed toward the
+command with bounded rates, so foot targets stay continuous whatever the command does.
 """
 
 from __future__ import annotations
@@ -60,9 +87,21 @@ from hexakit.gait.tables import TRIPOD, GaitError, GaitTable
 from hexakit.geometry import HexapodGeometry
 from hexakit.kinematics.body import _body_to_leg, body_to_leg, neutral_feet, rotation_rpy
 from hexakit.kinematics.leg import _leg_ik
+from hexakit.kinematics.odometry import plane_height_roll_pitch
+from hexakit.kinematics.support import stability_margin
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
+Ground = Callable[[FloatArray], FloatArray]
+"""``ground(xy) -> z``: (k, 2) walking-frame xy (m) → (k,) the ground's height, m, world z."""
+Foothold = Callable[[FloatArray], BoolArray]
+"""``foothold_ok(xy) -> ok``: (k, 2) walking-frame xy (m) → (k,) True where a foot may stand."""
+
+MAX_TOUCHDOWN_DEPTH = 1.5
+"""How far below its planned landing height a foot goes looking for the ground, in step
+heights (4.5 cm for the default 3 cm step): deeper holes are stepped over, not into."""
+STEP_SHORTENING = (0.75, 0.5, 0.25, 0.0)
+"""The fractions of a step tried, in order, when its touch-down point is not a foothold."""
 
 
 @dataclass(frozen=True)
@@ -92,6 +131,16 @@ class GaitConfig:
         straight-leg and folded-leg singular poses.
     limit_margin_rad : float, rad
         Feet are kept this far inside every joint limit.
+    touchdown_speed_mps : float, m/s
+        How fast a foot still in the air at the end of its swing goes down to the ground
+        (a hollow). Slow enough to land softly, fast enough to reach a 2 cm hollow in a
+        fifth of a stance.
+    max_level_rad : float, rad
+        The most the body rolls or pitches to follow the ground (15°: a 10° ramp is
+        followed in full; on steeper ground the legs take up the rest).
+    com_body_m : (x, y, z), metres, body frame
+        The centre of mass (the PhantomX's is at the body centre, to a centimetre). The
+        stability margin of a pose is measured about its projection along gravity.
     """
 
     table: GaitTable = TRIPOD
@@ -104,6 +153,9 @@ class GaitConfig:
     max_attitude_rate_radps: float = 0.5
     reach_margin: float = 0.05
     limit_margin_rad: float = math.radians(3.0)
+    touchdown_speed_mps: float = 0.1
+    max_level_rad: float = math.radians(15.0)
+    com_body_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         if not isinstance(self.table, GaitTable):
@@ -118,15 +170,25 @@ class GaitConfig:
             "max_angular_accel_radps2",
             "max_height_rate_mps",
             "max_attitude_rate_radps",
+            "touchdown_speed_mps",
         )
         for name in positive:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise GaitError(f"GaitConfig.{name} must be a positive number, got {v!r}")
-        for name, hi in (("reach_margin", 0.5), ("limit_margin_rad", 0.5)):
+        for name, hi in (("reach_margin", 0.5), ("limit_margin_rad", 0.5), ("max_level_rad", 0.7)):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v < hi):
                 raise GaitError(f"GaitConfig.{name} must be in [0, {hi}), got {v!r}")
+        com = self.com_body_m
+        if not (
+            isinstance(com, tuple)
+            and len(com) == 3
+            and all(isinstance(v, int | float) and math.isfinite(v) and abs(v) < 1 for v in com)
+        ):
+            raise GaitError(
+                f"GaitConfig.com_body_m must be (x, y, z) in metres, each within 1 m, got {com!r}"
+            )
 
     @property
     def stance_time_s(self) -> float:
@@ -161,6 +223,9 @@ class GaitOutput(NamedTuple):
     joints: FloatArray
     """(6, 3) joint angles (coxa, femur, tibia), radians: the knee-up IK of ``feet``, within
     the joint limits. The gait solves it to guard the reach; callers may use it as is."""
+    margin_m: float = math.inf
+    """Stability margin of the applied pose, m: the stance feet's polygon and the centre of
+    mass, projected along gravity (> 0 whenever the pose changed this tick)."""
 
 
 def cycloid(u: FloatArray) -> FloatArray:
@@ -180,6 +245,20 @@ class _Target:
     pose: FloatArray
     scale: float
     pose_scale: float
+    step_height: float
+
+
+@dataclass
+class _Swing:
+    """One leg's swing plan (walking frame, metres), made when it lifts off."""
+
+    z0: float  # lift-off height
+    z1: float  # planned landing height: the ground under the touch-down point
+    apex: float  # H of the lift profile: the apex is the step height above max(z0, z1)
+    lx: float  # lift-off point
+    ly: float
+    k: float  # fraction of the step kept (1, or less when the foothold is blocked)
+    floor: float  # the lowest the foot goes looking for the ground
 
 
 @dataclass
@@ -224,18 +303,43 @@ class GaitGenerator:
         self.reset()
 
     # ----------------------------------------------------------------- state
-    def reset(self, phase: float = 0.0) -> None:
-        """Stand in the neutral stance at cycle phase ``phase``, at rest."""
+    def reset(self, phase: float = 0.0, ground: Ground | None = None) -> None:
+        """Stand in the neutral stance at cycle phase ``phase``, at rest.
+
+        With ``ground`` (see :meth:`step`) the feet stand on it, and the body at its
+        height over it, levelled: the pose the gait would settle to.
+        """
+        _check_callable(ground, "ground", "GaitGenerator.reset")
         self.phase = float(phase) % 1.0
         # Per-leg state as plain floats: six legs are faster in a loop than in numpy.
         self._feet: list[list[float]] = self._neutral.tolist()  # walking frame, metres
-        self._stance: list[bool] = self.config.table.stance(self.phase).tolist()
+        if ground is not None:
+            z = self._ground_in_walk(ground, self._neutral[:, :2])
+            for foot, zi in zip(self._feet, z, strict=True):
+                foot[2] = zi
+        self._stance: list[bool] = [True] * 6  # on the ground (the gait's view)
+        self._swing_phase: list[bool] = [False] * 6  # a leg in swing at the first tick lifts off
         self._swing_s: list[float] = [0.0] * 6  # cycloid profile value reached in swing
+        self._plans: list[_Swing | None] = [None] * 6
         self._twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
-        self._pose: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
-        self._target = _Target(MotionCommand(), np.zeros(3), np.zeros(4), 1.0, 1.0)
+        c = self.config
+        self._target = _Target(MotionCommand(), np.zeros(3), np.zeros(4), 1.0, 1.0, c.step_height_m)
+        self._pose: tuple[float, ...] = tuple(
+            self._pose_goal(np.zeros(4), np.array(self._feet), np.ones(6, bool)).tolist()
+        )
         self._touchdown: list[list[float]] = self._neutral.tolist()
         self._touchdown_twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self._step_clipped = False
+
+    def _ground_in_walk(self, ground: Ground, xy: FloatArray) -> list[float]:
+        """The ground's height under walking-frame points ``(k, 2)``, in the walking frame."""
+        z = np.asarray(ground(xy), dtype=np.float64).reshape(-1)
+        if z.shape != (len(xy),) or not np.isfinite(z).all():
+            raise GaitError(
+                f"GaitGenerator: ground(xy) must give one finite height (m) per point, got {z!r}"
+            )
+        out: list[float] = (z - self.geometry.standing_height).tolist()
+        return out
 
     @property
     def feet_walking_frame(self) -> FloatArray:
@@ -246,13 +350,18 @@ class GaitGenerator:
     def max_foot_speed(self) -> float:
         """An upper bound on any foot target's speed in the body frame, m/s.
 
-        Swing: the horizontal cap and the cycloid's peak lift speed π·h / T_swing. Stance:
-        the fastest feasible twist at the farthest foot. Pose slewing: the height rate and
-        the attitude rate at the farthest foot.
+        Swing: the horizontal cap, the cycloid's peak lift speed π·H / T_swing and the
+        peak climb 2·|z₁ − z₀| / T_swing of the swinging feet (H = h on flat ground), or
+        the touch-down speed. Stance: the fastest feasible twist at the farthest foot. Pose
+        slewing: the height rate and the attitude rate at the farthest foot.
         """
         c = self.config
         r = float(np.max(np.linalg.norm(self._neutral, axis=-1))) + 0.1
-        swing = math.hypot(c.max_swing_speed_mps, math.pi * c.step_height_m / c.swing_time_s)
+        plans = [p for p in self._plans if p is not None]
+        apex = max([self._target.step_height] + [p.apex for p in plans])
+        climb = max([0.0] + [abs(p.z1 - p.z0) for p in plans])
+        vertical = max((math.pi * apex + 2.0 * climb) / c.swing_time_s, c.touchdown_speed_mps)
+        swing = math.hypot(c.max_swing_speed_mps, vertical)
         v_max = float(np.max(np.abs(self._target.twist[:2]))) * math.sqrt(2)
         stance = v_max + abs(float(self._target.twist[2])) * r
         pose = c.max_height_rate_mps + math.sqrt(3) * c.max_attitude_rate_radps * r
@@ -276,15 +385,19 @@ class GaitGenerator:
         ok &= np.all((q >= self._lim_lo) & (q <= self._lim_hi), axis=-1)
         return ok
 
-    def _neutral_stroke(self, twist: FloatArray, pose: FloatArray) -> FloatArray:
+    def _neutral_stroke(
+        self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
+    ) -> FloatArray:
         """Points ``(16, 6, 3)`` (body frame) the feet pass through for a steady twist.
 
-        Seven points along the stance stroke and nine along the swing path, per leg. The
+        Seven points along the stance stroke and nine along the swing path (at
+        ``step_height``, default the configured one), per leg, on flat ground. The
         stroke is checked to 1.5 times its length past lift-off: a foot that touched
         down just before a command change (a start from rest, a turn) strokes from its
         old touch-down point, up to half a stroke farther than the steady stroke.
         """
         c = self.config
+        h = c.step_height_m if step_height is None else step_height
         vx, vy, wz = (float(v) for v in twist)
         touchdown = ground_motion_inverse(self._neutral, vx, vy, wz, 0.5 * c.stance_time_s)
         # The stance flow at several times at once: p(t) = Rz(−θ(t))·(p0 − d(t)).
@@ -301,11 +414,13 @@ class GaitGenerator:
         liftoff = stroke[-1]
         u = np.linspace(0.1, 0.9, 9)[:, None, None]
         swing = liftoff + cycloid(u) * (touchdown - liftoff)
-        swing[..., 2] = self._ground_z + lift(u[..., 0], c.step_height_m)
+        swing[..., 2] = self._ground_z + lift(u[..., 0], h)
         return self._to_body(np.concatenate([stroke, swing]), pose)
 
-    def _stroke_ok(self, twist: FloatArray, pose: FloatArray) -> bool:
-        return bool(self._feasible(self._neutral_stroke(twist, pose)).all())
+    def _stroke_ok(
+        self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
+    ) -> bool:
+        return bool(self._feasible(self._neutral_stroke(twist, pose, step_height)).all())
 
     @staticmethod
     def _largest_scale(ok: Callable[[float], bool], hint: float = 1.0, tol: float = 0.01) -> float:
@@ -339,9 +454,19 @@ class GaitGenerator:
         (the check the gait applies to every new command, which it scales down to k).
         ``command_scale(MotionCommand.forward(v)) * v`` is the fastest forward walk.
         """
+        h = self._step_height_for(command, command.pose_offset)
         return self._largest_scale(
-            lambda k: self._stroke_ok(command.twist * k, command.pose_offset)
+            lambda k: self._stroke_ok(command.twist * k, command.pose_offset, h)
         )
+
+    def _step_height_for(self, command: MotionCommand, pose: FloatArray) -> float:
+        """The command's step height, lowered (to 1%) until the swing at rest fits."""
+        h0 = self.config.step_height_m
+        h = h0 if command.step_height is None else command.step_height
+        if h <= h0 or self._stroke_ok(np.zeros(3), pose, h):
+            return h
+        k = self._largest_scale(lambda k: self._stroke_ok(np.zeros(3), pose, h0 + k * (h - h0)))
+        return h0 + k * (h - h0)
 
     def _set_target(self, command: MotionCommand) -> None:
         twist, pose = command.twist, command.pose_offset
@@ -353,35 +478,84 @@ class GaitGenerator:
         else:
             pose_scale = 1.0  # the neutral stance was checked when the gait was made
         pose = pose * pose_scale
-        scale = self._largest_scale(lambda k: self._stroke_ok(twist * k, pose), last.scale)
-        self._target = _Target(command, twist * scale, pose, scale, pose_scale)
+        h = self._step_height_for(command, pose)
+        scale = self._largest_scale(lambda k: self._stroke_ok(twist * k, pose, h), last.scale)
+        self._target = _Target(command, twist * scale, pose, scale, pose_scale, h)
+        self._step_clipped = command.step_height is not None and h < command.step_height
+
+    def _pose_goal(self, offsets: FloatArray, feet: FloatArray, down: BoolArray) -> FloatArray:
+        """The pose (height, roll, pitch, yaw) to slew to: ``offsets`` over the local ground.
+
+        The local ground is the least-squares plane through the stance feet ``feet[down]``
+        (walking frame): the body goes to the offsets' height above it at the body centre, and
+        to its roll and pitch (each limited to ``max_level_rad``) plus the offsets'.
+        """
+        z = feet[down, 2]
+        if len(z) and (z == z[0]).all():  # level ground under the feet (flat): no fit
+            return np.asarray(offsets + np.array([z[0] - self._ground_z, 0.0, 0.0, 0.0]))
+        if down.sum() < 3:
+            return offsets
+        h, roll, pitch = plane_height_roll_pitch(feet, down)
+        if not math.isfinite(h):
+            return offsets
+        lim = self.config.max_level_rad
+        # The walking frame over the plane has (roll, pitch): the plane's are minus those.
+        level_r, level_p = -min(max(roll, -lim), lim), -min(max(pitch, -lim), lim)
+        # Plane height at the centre: c = −h·√(1 + a² + b²), a = tan(pitch), b = −tan(roll).
+        centre = -h * math.sqrt(1.0 + math.tan(pitch) ** 2 + math.tan(roll) ** 2)
+        lift_m = centre - self._ground_z  # 0 on flat ground
+        return np.asarray(offsets + np.array([lift_m, level_r, level_p, 0.0]))
+
+    def _margin(
+        self, pose: tuple[float, ...] | FloatArray, down: BoolArray, feet: FloatArray
+    ) -> float:
+        """Stability margin (m) of a pose: the stance feet and the COM, seen from above."""
+        com = np.asarray(self.config.com_body_m)
+        com_w = rotation_rpy(pose[1], pose[2], pose[3]) @ com
+        return float(stability_margin(feet, down, com_w[:2]))
 
     # ------------------------------------------------------------------ tick
-    def step(self, dt: float, command: MotionCommand) -> GaitOutput:
-        """Advance the gait by ``dt`` seconds under ``command``; return the foot targets."""
+    def step(
+        self,
+        dt: float,
+        command: MotionCommand,
+        ground: Ground | None = None,
+        foothold_ok: Foothold | None = None,
+    ) -> GaitOutput:
+        """Advance the gait by ``dt`` seconds under ``command``; return the foot targets.
+
+        Parameters
+        ----------
+        dt : float, s
+        command : MotionCommand
+        ground : callable, optional
+            ``ground(xy) -> z``: (k, 2) walking-frame xy (m) → (k,) the ground's height,
+            m, world z. Default: flat ground at z = 0.
+        foothold_ok : callable, optional
+            ``foothold_ok(xy) -> ok``: (k, 2) walking-frame xy (m) → (k,) True where a
+            foot may stand (not in an obstacle). Default: everywhere.
+        """
         if not (math.isfinite(dt) and dt > 0):
             raise GaitError(
                 f"GaitGenerator.step: dt must be a positive number of seconds, got {dt!r}"
             )
         if not isinstance(command, MotionCommand):
             raise GaitError(f"GaitGenerator.step: command must be a MotionCommand, got {command!r}")
+        _check_callable(ground, "ground", "GaitGenerator.step")
+        _check_callable(foothold_ok, "foothold_ok", "GaitGenerator.step")
         c = self.config
         if command != self._target.command:
             self._set_target(command)
         target = self._target
 
-        # Slew the applied twist and pose offsets toward the (feasible) target.
+        # Slew the applied twist toward the (feasible) target.
         lin, ang = c.max_linear_accel_mps2 * dt, c.max_angular_accel_radps2 * dt
         vx, vy, wz = (
             _toward(a, b, m)
             for a, b, m in zip(self._twist, target.twist, (lin, lin, ang), strict=True)
         )
-        prev_pose = self._pose
-        rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
-        pose = tuple(
-            _toward(a, b, m) for a, b, m in zip(prev_pose, target.pose, rates, strict=True)
-        )
-        if (vx, vy, wz) != self._touchdown_twist:
+        retarget = (vx, vy, wz) != self._touchdown_twist
+        if retarget:
             self._touchdown = ground_motion_inverse(
                 self._neutral, vx, vy, wz, 0.5 * c.stance_time_s
             ).tolist()
@@ -390,44 +564,97 @@ class GaitGenerator:
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
         dx, dy, th = twist_displacement(vx, vy, wz, dt)
         cos_th, sin_th = math.cos(th), math.sin(th)
-        duty, height, ground = c.table.duty, c.step_height_m, self._ground_z
+        duty, flat = c.table.duty, self._ground_z
+        phase, offsets = self.phase, c.table.offsets
+        psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
+        in_swing = [p >= duty for p in psi]
+        u_all = np.array(
+            [(p - duty) / (1.0 - duty) if s else 0.0 for p, s in zip(psi, in_swing, strict=True)]
+        )
+        s_all, l_all = cycloid(u_all).tolist(), lift(u_all, 1.0).tolist()
+
+        # Lift-off: plan the swing (landing height, apex, foothold) of the legs starting one.
+        lifting = [i for i in range(6) if in_swing[i] and not self._swing_phase[i]]
+        if lifting:
+            self._plan_swings(lifting, ground, foothold_ok, target.step_height)
+        elif retarget and foothold_ok is not None:
+            swinging = [i for i in range(6) if in_swing[i] and not self._stance[i]]
+            if swinging:
+                self._shorten_steps(swinging, foothold_ok)
+
         cap = c.max_swing_speed_mps * dt
-        feet, stance, progress, swing_s = [], [], [], []
-        phase, offsets, tau = self.phase, c.table.offsets, 2.0 * math.pi
-        sin, cos, hypot = math.sin, math.cos, math.hypot
-        was_stance, was_s, touchdown = self._stance, self._swing_s, self._touchdown
-        for i, (x, y, _z) in enumerate(self._feet):
-            psi = (phase - offsets[i]) % 1.0
-            if psi < duty:
-                # Stance: the foot is fixed on the ground, so in the walking frame it moves
-                # opposite the body: p <- Rz(-θ)·(p - d).
+        feet: list[list[float]] = []
+        stance: list[bool] = []
+        swing_s: list[float] = []
+        probe: list[int] = []  # legs to check against the ground under them
+        touchdown, plans = self._touchdown, self._plans
+        for i, (x, y, z) in enumerate(self._feet):
+            plan = plans[i]
+            if self._stance[i]:
+                # Stance (or landed early): the foot is fixed on the ground, so in the walking
+                # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
                 x, y = x - dx, y - dy
                 x, y = cos_th * x + sin_th * y, cos_th * y - sin_th * x
-                feet.append([x, y, ground])
+                feet.append([x, y, z])
                 stance.append(True)
-                progress.append(0.0)
                 swing_s.append(0.0)
                 continue
+            assert plan is not None  # a leg in the air has a plan (made at lift-off)
+            if not in_swing[i]:
+                # Swing time is over and the foot is in the air (a hollow): go down, at rest
+                # relative to the ground horizontally.
+                x, y = x - dx, y - dy
+                x, y = cos_th * x + sin_th * y, cos_th * y - sin_th * x
+                feet.append([x, y, z - c.touchdown_speed_mps * dt])
+                stance.append(False)
+                swing_s.append(1.0)
+                probe.append(i)
+                continue
             # Swing: cover the cycloid's share of the remaining way to touch-down.
-            u = (psi - duty) / (1.0 - duty)
-            s_prev = 0.0 if was_stance[i] else was_s[i]
-            s_new = u - sin(tau * u) / tau
+            u, s_new = float(u_all[i]), s_all[i]
+            s_prev = 0.0 if i in lifting else self._swing_s[i]
             frac = (s_new - s_prev) / (1.0 - s_prev) if s_prev < 1.0 else 1.0
-            tx, ty, _ = touchdown[i]
+            tdx, tdy, _ = touchdown[i]
+            tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
-            norm = hypot(sx, sy)
+            norm = math.hypot(sx, sy)
             if norm > cap:
                 sx, sy = sx * cap / norm, sy * cap / norm
-            z = ground + height * 0.5 * (1.0 - cos(tau * u))
+            z = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * l_all[i]
             feet.append([x + sx, y + sy, z])
             stance.append(False)
-            progress.append(u)
             swing_s.append(s_new)
+            if u > 0.5:
+                probe.append(i)
+        if probe:
+            # Touch-down: a descending foot at or below the ground under it lands there.
+            if ground is None:
+                below = [flat] * len(probe)
+            else:
+                below = self._ground_in_walk(ground, np.array([feet[i][:2] for i in probe]))
+            for i, g in zip(probe, below, strict=True):
+                plan = plans[i]
+                assert plan is not None
+                if feet[i][2] <= g or feet[i][2] <= plan.floor:
+                    feet[i][2] = max(g, plan.floor)
+                    stance[i] = True
+                    plans[i] = None
+        self._swing_phase = in_swing
 
         feet_walk = np.array(feet)
+        down = np.array(stance)
+        self._stance = stance
+        prev_pose = self._pose
+        goal = self._pose_goal(target.pose, feet_walk, down)
+        rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
+        pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
+        margin = self._margin(pose, down, feet_walk)
+        if margin <= 0.0 and pose != prev_pose:
+            pose = prev_pose  # no margin there: keep the last safe pose
+            margin = self._margin(pose, down, feet_walk)
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
-        clipped = target.scale < 1.0 or target.pose_scale < 1.0
+        clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
         if not ok.all():
             # A transient would take a foot out of reach: hold it where it was on the
             # previous tick (which was reachable). Holding never jumps.
@@ -439,21 +666,69 @@ class GaitGenerator:
                 body, joints, ok = self._solve(feet_walk, pose_arr)
             clipped = True
         self._feet = feet_walk.tolist()
-        self._stance = stance
         self._swing_s = swing_s
         self._twist = (vx, vy, wz)
         self._pose = tuple(float(v) for v in pose_arr)
         return GaitOutput(
             feet=body,
-            stance=np.array(stance),
+            stance=down,
             phase=self.phase,
-            swing_progress=np.array(progress),
+            swing_progress=np.where(down, 0.0, u_all),
             twist=np.array(self._twist),
             pose_offset=pose_arr,
             command_scale=target.scale,
             clipped=clipped,
             joints=joints,
+            margin_m=margin,
         )
+
+    def _plan_swings(
+        self, legs: list[int], ground: Ground | None, foothold_ok: Foothold | None, h: float
+    ) -> None:
+        """Plan the swings of ``legs``, which lift off now (see the module docstring)."""
+        for i in legs:
+            x, y, z = self._feet[i]
+            self._plans[i] = _Swing(z, z, h, x, y, 1.0, z - MAX_TOUCHDOWN_DEPTH * h)
+            self._stance[i] = False
+        if foothold_ok is not None:
+            self._shorten_steps(legs, foothold_ok)
+        if ground is not None:
+            targets = np.array([self._swing_target(i) for i in legs])
+            for i, z1 in zip(legs, self._ground_in_walk(ground, targets), strict=True):
+                plan = self._plans[i]
+                assert plan is not None
+                plan.z1 = z1
+                plan.apex = h + 0.5 * abs(z1 - plan.z0)
+                plan.floor = z1 - MAX_TOUCHDOWN_DEPTH * h
+
+    def _swing_target(self, i: int) -> tuple[float, float]:
+        """Where leg i's swing goes (walking frame xy): its step, shortened by the plan."""
+        plan = self._plans[i]
+        assert plan is not None
+        tx, ty, _ = self._touchdown[i]
+        return plan.lx + plan.k * (tx - plan.lx), plan.ly + plan.k * (ty - plan.ly)
+
+    def _shorten_steps(self, legs: list[int], foothold_ok: Foothold) -> None:
+        """Shorten the steps of ``legs`` whose touch-down point is not a foothold."""
+        fractions = (1.0, *STEP_SHORTENING)
+        pts = []
+        for i in legs:
+            plan = self._plans[i]
+            assert plan is not None
+            tx, ty, _ = self._touchdown[i]
+            pts += [(plan.lx + k * (tx - plan.lx), plan.ly + k * (ty - plan.ly)) for k in fractions]
+        ok = np.asarray(foothold_ok(np.array(pts)), dtype=bool).reshape(-1)
+        if ok.shape != (len(pts),):
+            raise GaitError(
+                "GaitGenerator: foothold_ok(xy) must give one True/False per point, "
+                f"got shape {ok.shape} for {len(pts)} points"
+            )
+        n = len(fractions)
+        for j, i in enumerate(legs):
+            row = ok[j * n : (j + 1) * n]
+            plan = self._plans[i]
+            assert plan is not None
+            plan.k = fractions[int(np.argmax(row))] if row.any() else 0.0
 
     def _solve(
         self, feet_walk: FloatArray, pose: FloatArray
@@ -474,6 +749,11 @@ class GaitGenerator:
         return np.stack(
             [_leg_ik(p_leg[..., i, :], g) for i, g in enumerate(self.geometry.legs)], axis=-2
         )
+
+
+def _check_callable(f: object, name: str, where: str) -> None:
+    if f is not None and not callable(f):
+        raise GaitError(f"{where}: {name} must be a callable or None, got {f!r}")
 
 
 def _toward(current: float, target: float, max_step: float) -> float:

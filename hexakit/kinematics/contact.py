@@ -1,0 +1,237 @@
+"""Ground contact from the feet: how a rigid body on six legs rests on the ground.
+
+The gait's stance flags say which feet *should* be down; this module says which feet
+*are*: given where the feet are in the body (the forward kinematics of the actual
+joints), where the body is in the plane, and the height of the ground under every
+point, it finds the body's height, roll and pitch and the supporting feet.
+
+The idea, drawn for a body seen from the side (``o`` a foot, ``·`` the ground)::
+
+        body ┌──────────────┐            each foot's height above the ground under it
+             └──┬───┬───┬───┘            is  Z + f_z − g : the body's height Z, the
+                │   │   │                foot's z below the body f_z (with the tilt),
+                o   │   o                the ground g under the foot.
+        ···········o·········            The body sinks and tilts until it rests on the
+                                         lowest feet that hold the centre of mass.
+
+Let d_i = (f_x, f_y, f_z − g) for every foot, in the *heading frame* (level, turned by
+the body's yaw, origin at the body centre). Raising the body adds the same amount to
+every foot; tilting it by small angles (ω_x, ω_y) adds ω_x·f_y − ω_y·f_x. So a resting
+body is a plane z = A·x + B·y + C under all the points d_i (no foot below the ground)
+whose triangle of feet holds the vertical through the centre of mass: a facet of the
+**lower convex hull** of the d_i. The body's height is Z = −C and it must turn by
+ω = (−B, A) about the heading frame's x and y axes to stand on it. The tilt changes
+where the feet are, so the fit is repeated a few times from the new attitude (it
+converges quickly: the change is second order in the tilt). Feet within
+:data:`CONTACT_TOLERANCE_M` of the facet's plane support the body.
+
+The stability margin is measured on the support polygon *projected along gravity*
+(the heading frame's x, y), not in the tilted body frame.
+
+Every function broadcasts over leading axes: feet ``(..., 6, 3)``, poses ``(..., 3)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from itertools import combinations
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexakit._validate import as_float_array
+from hexakit.errors import InputError
+from hexakit.kinematics.body import rotation_rpy
+from hexakit.kinematics.support import stability_margin
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+Ground = Callable[[FloatArray, FloatArray], ArrayLike]
+"""``ground(x, y) -> z``: the ground's height (m, world frame) under world points, vectorised."""
+
+CONTACT_TOLERANCE_M = 3e-4
+"""A foot within this height (m) of the resting plane supports the body: 0.3 mm. Above
+the scatter of the feet in stance (their tracking errors, < 0.1 mm), below the height of
+a foot one gait tick after lift-off or before touch-down (about 0.5 mm at 100 Hz); the
+scale of a stiff real contact's give. Checked against a full-3D rigid-body simulation
+(``benchmarks/reference_3d.py``): 0.3 mm puts the body's motion per gait cycle within
+2% of it, while 1 mm (a foot still lifting counted as support) loses 5-6%."""
+
+REST_ITERATIONS = 4
+"""At most this many corrections of the tilt per call (from a level start a 10° slope
+is found to 2e-6 rad in three; from the last tick's attitude one is enough)."""
+REST_TOLERANCE_RAD = 1e-9
+"""The fit stops when the tilt still to correct is below this (rad)."""
+
+_TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
+
+
+class Rest(NamedTuple):
+    """How the body rests on the ground (world frame, metres, radians; REP 103)."""
+
+    z_m: FloatArray
+    """(...) world z of the body frame's origin, m."""
+    height_m: FloatArray
+    """(...) height of the body origin above the ground right under it, m."""
+    roll: FloatArray
+    """(...) roll of the body, rad (left side up is +)."""
+    pitch: FloatArray
+    """(...) pitch of the body, rad (nose down is +)."""
+    support: BoolArray
+    """(..., 6) the supporting feet: on the resting plane within the tolerance."""
+    margin_m: FloatArray
+    """(...) stability margin of the support polygon projected along gravity, m (> 0 stable)."""
+    ground_m: FloatArray
+    """(..., 6) the ground's height under each foot, m, world frame."""
+    clearance_m: FloatArray
+    """(..., 6) each foot's height above the ground under it, m (0 for a supporting foot,
+    to within the tolerance; never below −tolerance)."""
+    feet_heading: FloatArray
+    """(..., 6, 3) the feet in the heading frame (level, turned by the body's yaw, origin
+    at the body centre), m: what the planar odometry fits."""
+
+
+def _facet(d: FloatArray, com_xy: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The lower-hull facet of the points ``d`` (..., 6, 3) met by the vertical through
+    ``com_xy`` (..., 2): its plane z = A·x + B·y + C as (A, B, C), each (...)."""
+    p0, p1, p2 = (d[..., _TRIPLES[:, k], :] for k in range(3))  # (..., 20, 3)
+    n = np.cross(p1 - p0, p2 - p0)
+    flat = np.abs(n[..., 2]) > 1e-12  # the triple spans an area seen from above
+    nz = np.where(flat, n[..., 2], 1.0)
+    A, B = -n[..., 0] / nz, -n[..., 1] / nz
+    C = p0[..., 2] - A * p0[..., 0] - B * p0[..., 1]
+    # Every foot on or above the plane: a facet of the lower hull.
+    plane_z = A[..., None] * d[..., None, :, 0] + B[..., None] * d[..., None, :, 1] + C[..., None]
+    lower = flat & np.all(d[..., None, :, 2] >= plane_z - 1e-9, axis=-1)
+    # Barycentric coordinates of the COM in the triple's triangle (seen from above).
+    e1, e2 = p1[..., :2] - p0[..., :2], p2[..., :2] - p0[..., :2]
+    r = com_xy[..., None, :] - p0[..., :2]
+    det = np.where(flat, e1[..., 0] * e2[..., 1] - e1[..., 1] * e2[..., 0], 1.0)
+    u = (r[..., 0] * e2[..., 1] - r[..., 1] * e2[..., 0]) / det
+    v = (e1[..., 0] * r[..., 1] - e1[..., 1] * r[..., 0]) / det
+    inside = np.minimum(np.minimum(u, v), 1.0 - u - v)  # >= 0 inside the triangle
+    # The facet under the COM; if the COM is outside every one (the body would tip),
+    # the lower facet it is nearest.
+    score = np.where(lower, inside, -np.inf)
+    best = np.argmax(score, axis=-1)[..., None]
+    pick = [np.take_along_axis(v_, best, axis=-1)[..., 0] for v_ in (A, B, C)]
+    any_lower = lower.any(axis=-1)
+    lowest = d[..., 2].min(axis=-1)  # no facet at all (feet collinear): level, lowest foot
+    return (
+        np.where(any_lower, pick[0], 0.0),
+        np.where(any_lower, pick[1], 0.0),
+        np.where(any_lower, pick[2], lowest),
+    )
+
+
+def _heading_points(
+    feet: FloatArray, pose: FloatArray, roll: FloatArray, pitch: FloatArray, ground: Ground
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Feet in the heading frame (..., 6, 3), the ground under them (..., 6), and the
+    rotation heading ← body (..., 3, 3)."""
+    R = rotation_rpy(roll, pitch, np.zeros_like(roll))
+    f = np.einsum("...ij,...kj->...ki", R, feet)
+    c, s = np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
+    wx = pose[..., 0:1] + c * f[..., 0] - s * f[..., 1]
+    wy = pose[..., 1:2] + s * f[..., 0] + c * f[..., 1]
+    g = np.broadcast_to(np.asarray(ground(wx, wy), dtype=np.float64), wx.shape)
+    return f, g, R
+
+
+def rest_on_ground(
+    feet_body: ArrayLike,
+    pose: ArrayLike,
+    ground: Ground,
+    attitude: ArrayLike | None = None,
+    com_body: ArrayLike | None = None,
+    tolerance_m: float | None = None,
+) -> Rest:
+    """How a rigid body with these feet rests on the ground.
+
+    Parameters
+    ----------
+    feet_body : (..., 6, 3) array_like, metres, body frame
+        The feet, from the forward kinematics of the actual joints
+        (:func:`~hexakit.kinematics.body.robot_fk`).
+    pose : (..., 3) array_like
+        The body's planar pose (x, y, yaw): metres, world frame, and radians.
+    ground : callable
+        ``ground(x, y) -> z``: the ground's height (m, world frame) under world points
+        (arrays of any shape; e.g. ``scenario.terrain.height_at``).
+    attitude : (..., 2) array_like, optional
+        A first guess of (roll, pitch), rad, e.g. the last tick's; default level.
+    com_body : (3,) array_like, optional
+        The centre of mass, metres, body frame; default the body origin.
+    tolerance_m : float, optional
+        Feet within this height (m) of the resting plane support; default
+        :data:`CONTACT_TOLERANCE_M`.
+
+    Returns
+    -------
+    Rest
+        Height, roll, pitch, supporting feet, stability margin and per-foot ground.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from hexakit.geometry import phantomx
+    >>> from hexakit.kinematics import neutral_feet
+    >>> feet = neutral_feet(phantomx())
+    >>> feet[1::2, 2] += 0.02                     # legs 2, 4, 6 lifted 2 cm
+    >>> rest = rest_on_ground(feet, [0.0, 0.0, 0.0], lambda x, y: 0 * x)
+    >>> rest.support.tolist(), round(float(rest.z_m), 3), float(rest.roll)
+    ([True, False, True, False, True, False], 0.11, 0.0)
+    """
+    feet = as_float_array(feet_body, "feet_body", "rest_on_ground", (6, 3))
+    pa = as_float_array(pose, "pose", "rest_on_ground", (3,))
+    if not callable(ground):
+        raise InputError(
+            f"rest_on_ground: ground must be a callable ground(x, y) -> z, got {ground!r}"
+        )
+    if tolerance_m is None:
+        tolerance_m = CONTACT_TOLERANCE_M
+    if not (isinstance(tolerance_m, int | float) and 0 < tolerance_m < 0.1):
+        raise InputError(
+            "rest_on_ground: tolerance_m must be a height in metres in (0, 0.1), "
+            f"got {tolerance_m!r}"
+        )
+    shape = np.broadcast_shapes(feet.shape[:-2], pa.shape[:-1])
+    feet = np.broadcast_to(feet, (*shape, 6, 3))
+    pa = np.broadcast_to(pa, (*shape, 3))
+    if attitude is None:
+        roll, pitch = np.zeros(shape), np.zeros(shape)
+    else:
+        att = np.broadcast_to(
+            as_float_array(attitude, "attitude", "rest_on_ground", (2,)), (*shape, 2)
+        )
+        roll, pitch = att[..., 0].copy(), att[..., 1].copy()
+    com = (
+        np.zeros(3)
+        if com_body is None
+        else as_float_array(com_body, "com_body", "rest_on_ground", ())
+    )
+    if com.shape != (3,):
+        raise InputError(
+            f"rest_on_ground: com_body must be (x, y, z) in metres, got shape {com.shape}"
+        )
+
+    for i in range(REST_ITERATIONS + 1):
+        f, g, R = _heading_points(feet, pa, roll, pitch, ground)
+        d = np.concatenate([f[..., :2], (f[..., 2] - g)[..., None]], axis=-1)
+        com_xy = (R @ com)[..., :2]
+        A, B, C = _facet(d, com_xy)
+        if i == REST_ITERATIONS or max(np.max(np.abs(A)), np.max(np.abs(B))) < REST_TOLERANCE_RAD:
+            break
+        # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
+        Rn = rotation_rpy(-B, A, np.zeros_like(A)) @ R
+        pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
+        roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
+    plane = A[..., None] * d[..., 0] + B[..., None] * d[..., 1] + C[..., None]
+    support = d[..., 2] - plane <= tolerance_m
+    z = -C
+    clearance = z[..., None] + f[..., 2] - g
+    below = np.broadcast_to(np.asarray(ground(pa[..., 0], pa[..., 1]), dtype=np.float64), shape)
+    height = z - below
+    margin = stability_margin(f[..., :2], support, np.broadcast_to(com_xy, (*shape, 2)))
+    return Rest(z, height, roll, pitch, support, np.asarray(margin), g, clearance, f)
