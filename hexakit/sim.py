@@ -47,10 +47,11 @@ from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
 from hexakit.kinematics.body import robot_fk, rotation_rpy
-from hexakit.kinematics.contact import rest_on_ground
+from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
 from hexakit.kinematics.odometry import fit_rigid_2d
+from hexakit.kinematics.support import stability_margin
 from hexakit.mapping.grid import MapSnapshot
-from hexakit.simlog import SimLog, metrics, save_outputs
+from hexakit.simlog import BLOCK_TICKS, SimLog, metrics, save_outputs
 from hexakit.world import ProximitySensors, Scenario, World, load_scenario
 from hexakit.world.scenario import MAX_DURATION_S
 
@@ -241,7 +242,8 @@ class _Columns:
         self.state = np.empty(c, dtype=np.int16)
         self.clearance = np.empty(c)
         self.clipped = np.empty(c, dtype=bool)
-        self.margin = np.empty(c)
+        self.feet_heading = np.empty((c, 6, 2))  # the feet seen from above (heading frame)
+        self.com_xy = np.empty((c, 2))  # the centre of mass seen from above
         self.state_names: dict[str, int] = {}
 
     _ARRAYS = (
@@ -258,7 +260,8 @@ class _Columns:
         "state",
         "clearance",
         "clipped",
-        "margin",
+        "feet_heading",
+        "com_xy",
     )
 
     def _grow(self) -> None:
@@ -362,6 +365,7 @@ class Simulation:
         )
         self._support_prev = rest.support
         self._feet_prev = rest.feet_heading
+        self._com = np.array(gait_cfg.com_body_m, dtype=np.float64)
         self._attitude = (float(rest.roll), float(rest.pitch))
         self.robot_band = body_band(self.geometry, float(rest.z_m), *self._attitude)
         """The body's current z-extent (z_low, z_high), m, world frame (:func:`body_band`)."""
@@ -434,12 +438,15 @@ class Simulation:
         res = self.joints.advance(out.joints, cfg.servo_substeps, load)
         feet = robot_fk(res.theta, self.geometry)
         # How the body rests on these feet (planar pose of the last tick: it moves < 2 mm).
-        rest = rest_on_ground(
+        rest = _rest(  # rest_on_ground on checked arrays; the margin is the log's to compute
             feet,
-            self.world.pose,
+            np.array(self.world.pose),
             self._ground_height,
-            attitude=self._attitude,
-            com_body=self.gait.config.com_body_m,
+            np.array(self._attitude[0]),
+            np.array(self._attitude[1]),
+            self._com,
+            CONTACT_TOLERANCE_M,
+            with_margin=False,
         )
         support = rest.support
         self._attitude = (float(rest.roll), float(rest.pitch))
@@ -473,7 +480,8 @@ class Simulation:
         cols.joint_velocity[k] = res.omega
         cols.feet_body[k] = feet
         cols.stance[k] = support
-        cols.margin[k] = rest.margin_m
+        cols.feet_heading[k] = rest.feet_heading[:, :2]
+        cols.com_xy[k] = rotation_rpy(*self._attitude, 0.0)[:2] @ self._com
         cols.readings[k] = self.readings
         cols.state[k] = cols.state_code(self.brain.state)
         cols.clearance[k] = self.world.clearance()
@@ -556,6 +564,17 @@ class Simulation:
         if T == 0:
             raise HexakitError("the simulation has not been stepped yet: nothing to log")
         feet_body = cols.feet_body[:T]
+        heading, com_xy, stance = cols.feet_heading[:T], cols.com_xy[:T], cols.stance[:T]
+        margin = np.concatenate(  # of the supporting feet, projected along gravity
+            [
+                stability_margin(
+                    heading[i : i + BLOCK_TICKS],
+                    stance[i : i + BLOCK_TICKS],
+                    com_xy[i : i + BLOCK_TICKS],
+                )
+                for i in range(0, T, BLOCK_TICKS)
+            ]
+        )
         contacts = self.world.contacts
         events = list(getattr(self.brain, "events", ()))
         maps = list(self.maps)
@@ -574,12 +593,12 @@ class Simulation:
             joint_angle=cols.joint_angle[:T],
             joint_velocity=cols.joint_velocity[:T],
             feet_body=feet_body,
-            stance=cols.stance[:T],
+            stance=stance,
             readings=cols.readings[:T],
             sensor_names=np.array(self.sensors.names),
             controller_state=cols.states(),
             clearance=cols.clearance[:T],
-            stability_margin=cols.margin[:T],
+            stability_margin=margin,
             clipped=cols.clipped[:T],
             collisions=np.array([[c.time_s, c.x, c.y, c.obstacle] for c in contacts]).reshape(
                 -1, 4

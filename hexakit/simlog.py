@@ -37,8 +37,11 @@ from hexakit.mapping.grid import MapSnapshot
 
 FloatArray = NDArray[np.float64]
 
-LOG_FORMAT = 2
-"""The version of the ``.npz`` layout; :meth:`SimLog.load` refuses others."""
+LOG_FORMAT = 3
+"""The version of the ``.npz`` layout; :meth:`SimLog.load` refuses others. Format 3: the
+``stance`` column is the supporting set (ground contact from the feet), and ``pose``
+holds the body's height, roll and pitch from that contact; in format 2 they came from
+the gait's stance flags."""
 
 STOP_REASONS = ("goal", "duration", "max_steps", "interrupted")
 """Why a run ended: the goal was reached, the duration ran out, the step cap
@@ -142,18 +145,19 @@ class SimLog:
     goal: FloatArray  # (3,) x, y, radius; m, world frame
     t: FloatArray  # (T,) s
     pose: FloatArray  # (T, 6) body x, y, z [m], roll, pitch, yaw [rad]; world frame
+    # (z, roll and pitch: how the body rests on its supporting feet and the ground)
     twist: FloatArray  # (T, 3) odometry vx, vy [m/s], wz [rad/s]; body frame
     command: FloatArray  # (T, 7) vx, vy, wz, height, roll, pitch, yaw of the command
     joint_target: FloatArray  # (T, 6, 3) rad
     joint_angle: FloatArray  # (T, 6, 3) rad
     joint_velocity: FloatArray  # (T, 6, 3) rad/s
     feet_body: FloatArray  # (T, 6, 3) m, body frame (actual joints)
-    stance: NDArray[np.bool_]  # (T, 6)
+    stance: NDArray[np.bool_]  # (T, 6) the supporting feet (contact from the feet, not the gait)
     readings: FloatArray  # (T, n) m, held between sensor periods
     sensor_names: NDArray[np.str_]  # (n,)
     controller_state: NDArray[np.str_]  # (T,)
     clearance: FloatArray  # (T,) m, robot circle to the nearest obstacle
-    stability_margin: FloatArray  # (T,) m
+    stability_margin: FloatArray  # (T,) m, of the supporting feet, projected along gravity
     clipped: NDArray[np.bool_]  # (T,) the gait scaled the command down
     collisions: FloatArray  # (K, 4) time [s], x, y [m], obstacle index
     reached_goal: bool = False
@@ -173,15 +177,11 @@ class SimLog:
 
     @cached_property
     def feet_world(self) -> FloatArray:
-        """(T, 6, 3) m, world frame: the feet placed from the planar pose (on the ground)."""
+        """(T, 6, 3) m, world frame: the feet placed from the body's pose (the supporting
+        feet are on the ground)."""
         from hexakit.kinematics.body import body_to_world
 
-        height = self.geometry.standing_height
-        planar = np.zeros((len(self.t), 6))
-        planar[:, :2] = self.pose[:, :2]
-        planar[:, 2] = height
-        planar[:, 5] = self.pose[:, 5]
-        return body_to_world(self.feet_body, planar)
+        return body_to_world(self.feet_body, self.pose)
 
     @cached_property
     def geometry(self) -> HexapodGeometry:
@@ -260,8 +260,10 @@ class SimLog:
                     or fmt.dtype.kind not in "iu"
                     or fmt != LOG_FORMAT
                 ):
+                    found = "no format" if fmt is None else f"format {fmt}"
                     raise InputError(
-                        f"{bad} of format {LOG_FORMAT}; re-run the scenario to make a new one"
+                        f"{bad} of format {LOG_FORMAT} (it has {found}; format 2 logs predate "
+                        "ground contact from the feet); re-run the scenario to make a new one"
                     )
                 missing = [
                     f.name for f in fields(cls) if f.name not in data.files and f.name != "maps"

@@ -50,8 +50,10 @@ xy → the ground's world z) where the ground is; without it the ground is flat,
   and levels itself to that plane: its roll and pitch follow the plane's, each limited to
   ``max_level_rad``, with the command's own roll and pitch on top. Every pose change is
   slewed, and a pose is applied only when its stability margin (the stance feet's
-  polygon and the centre of mass ``com_body_m``, projected along gravity) is positive;
-  otherwise the last safe pose is kept.
+  polygon and the centre of mass ``com_body_m``, projected along gravity) is positive:
+  a command's pose offsets are scaled down until every stance set of the gait keeps a
+  margin, and each tick a new pose without one is not applied (the last safe one is
+  kept).
 
 Limits and clipping
 -------------------
@@ -223,9 +225,10 @@ class GaitOutput(NamedTuple):
     joints: FloatArray
     """(6, 3) joint angles (coxa, femur, tibia), radians: the knee-up IK of ``feet``, within
     the joint limits. The gait solves it to guard the reach; callers may use it as is."""
-    margin_m: float = math.inf
+    margin_m: float = math.nan
     """Stability margin of the applied pose, m: the stance feet's polygon and the centre of
-    mass, projected along gravity (> 0 whenever the pose changed this tick)."""
+    mass, projected along gravity. Checked when the pose changes (then > 0, or the last
+    safe pose is kept); NaN on ticks where the pose stayed as it was."""
 
 
 def cycloid(u: FloatArray) -> FloatArray:
@@ -294,6 +297,8 @@ class GaitGenerator:
         lim = np.stack([g.limits for g in self.geometry.legs])  # (6, 3, 2)
         self._lim_lo = lim[..., 0] + self.config.limit_margin_rad
         self._lim_hi = lim[..., 1] - self.config.limit_margin_rad
+        sets = self.config.table.stance(np.linspace(0.0, 1.0, 240, endpoint=False))
+        self._stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
             raise GaitError(
                 "the neutral stance with this step height is outside the legs' reach or "
@@ -473,7 +478,8 @@ class GaitGenerator:
         last = self._target
         if pose.any():
             pose_scale = self._largest_scale(
-                lambda k: self._stroke_ok(np.zeros(3), pose * k), last.pose_scale
+                lambda k: self._stroke_ok(np.zeros(3), pose * k) and self._pose_safe(pose * k),
+                last.pose_scale,
             )
         else:
             pose_scale = 1.0  # the neutral stance was checked when the gait was made
@@ -505,6 +511,11 @@ class GaitGenerator:
         centre = -h * math.sqrt(1.0 + math.tan(pitch) ** 2 + math.tan(roll) ** 2)
         lift_m = centre - self._ground_z  # 0 on flat ground
         return np.asarray(offsets + np.array([lift_m, level_r, level_p, 0.0]))
+
+    def _pose_safe(self, pose: FloatArray) -> bool:
+        """True when ``pose`` keeps a stability margin on every stance set of the gait
+        (the neutral feet, the COM seen from above)."""
+        return all(self._margin(pose, down, self._neutral) > 0.0 for down in self._stance_sets)
 
     def _margin(
         self, pose: tuple[float, ...] | FloatArray, down: BoolArray, feet: FloatArray
@@ -554,6 +565,7 @@ class GaitGenerator:
             _toward(a, b, m)
             for a, b, m in zip(self._twist, target.twist, (lin, lin, ang), strict=True)
         )
+        self._twist = (vx, vy, wz)
         retarget = (vx, vy, wz) != self._touchdown_twist
         if retarget:
             self._touchdown = ground_motion_inverse(
@@ -576,11 +588,13 @@ class GaitGenerator:
         # Lift-off: plan the swing (landing height, apex, foothold) of the legs starting one.
         lifting = [i for i in range(6) if in_swing[i] and not self._swing_phase[i]]
         if lifting:
-            self._plan_swings(lifting, ground, foothold_ok, target.step_height)
+            left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in lifting]
+            self._plan_swings(lifting, ground, foothold_ok, target.step_height, left)
         elif retarget and foothold_ok is not None:
             swinging = [i for i in range(6) if in_swing[i] and not self._stance[i]]
             if swinging:
-                self._shorten_steps(swinging, foothold_ok)
+                left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in swinging]
+                self._shorten_steps(swinging, foothold_ok, left)
 
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
@@ -648,10 +662,12 @@ class GaitGenerator:
         goal = self._pose_goal(target.pose, feet_walk, down)
         rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
         pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
-        margin = self._margin(pose, down, feet_walk)
-        if margin <= 0.0 and pose != prev_pose:
-            pose = prev_pose  # no margin there: keep the last safe pose
+        margin = math.nan
+        if pose != prev_pose:  # a new pose: only with a margin
             margin = self._margin(pose, down, feet_walk)
+            if margin <= 0.0:
+                pose = prev_pose  # no margin there: keep the last safe pose
+                margin = self._margin(pose, down, feet_walk)
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
         clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
@@ -667,7 +683,6 @@ class GaitGenerator:
             clipped = True
         self._feet = feet_walk.tolist()
         self._swing_s = swing_s
-        self._twist = (vx, vy, wz)
         self._pose = tuple(float(v) for v in pose_arr)
         return GaitOutput(
             feet=body,
@@ -683,7 +698,12 @@ class GaitGenerator:
         )
 
     def _plan_swings(
-        self, legs: list[int], ground: Ground | None, foothold_ok: Foothold | None, h: float
+        self,
+        legs: list[int],
+        ground: Ground | None,
+        foothold_ok: Foothold | None,
+        h: float,
+        t_left: list[float],
     ) -> None:
         """Plan the swings of ``legs``, which lift off now (see the module docstring)."""
         for i in legs:
@@ -691,15 +711,28 @@ class GaitGenerator:
             self._plans[i] = _Swing(z, z, h, x, y, 1.0, z - MAX_TOUCHDOWN_DEPTH * h)
             self._stance[i] = False
         if foothold_ok is not None:
-            self._shorten_steps(legs, foothold_ok)
+            self._shorten_steps(legs, foothold_ok, t_left)
         if ground is not None:
-            targets = np.array([self._swing_target(i) for i in legs])
-            for i, z1 in zip(legs, self._ground_in_walk(ground, targets), strict=True):
+            where = np.concatenate(
+                [
+                    self._seen_now([self._swing_target(i)], t)
+                    for i, t in zip(legs, t_left, strict=True)
+                ]
+            )
+            for i, z1 in zip(legs, self._ground_in_walk(ground, where), strict=True):
                 plan = self._plans[i]
                 assert plan is not None
                 plan.z1 = z1
                 plan.apex = h + 0.5 * abs(z1 - plan.z0)
                 plan.floor = z1 - MAX_TOUCHDOWN_DEPTH * h
+
+    def _seen_now(self, points: list[tuple[float, float]], t_left: float) -> FloatArray:
+        """Where the ground points under walking-frame ``points`` (xy, m) of ``t_left``
+        seconds from now are now, the body going on at the applied twist: what to ask
+        ``ground`` and ``foothold_ok`` about a touch-down point."""
+        p = np.zeros((len(points), 3))
+        p[:, :2] = points
+        return ground_motion_inverse(p, *self._twist, t_left)[:, :2]
 
     def _swing_target(self, i: int) -> tuple[float, float]:
         """Where leg i's swing goes (walking frame xy): its step, shortened by the plan."""
@@ -708,20 +741,23 @@ class GaitGenerator:
         tx, ty, _ = self._touchdown[i]
         return plan.lx + plan.k * (tx - plan.lx), plan.ly + plan.k * (ty - plan.ly)
 
-    def _shorten_steps(self, legs: list[int], foothold_ok: Foothold) -> None:
+    def _shorten_steps(self, legs: list[int], foothold_ok: Foothold, t_left: list[float]) -> None:
         """Shorten the steps of ``legs`` whose touch-down point is not a foothold."""
         fractions = (1.0, *STEP_SHORTENING)
         pts = []
-        for i in legs:
+        for i, t in zip(legs, t_left, strict=True):
             plan = self._plans[i]
             assert plan is not None
             tx, ty, _ = self._touchdown[i]
-            pts += [(plan.lx + k * (tx - plan.lx), plan.ly + k * (ty - plan.ly)) for k in fractions]
-        ok = np.asarray(foothold_ok(np.array(pts)), dtype=bool).reshape(-1)
-        if ok.shape != (len(pts),):
+            steps = [
+                (plan.lx + k * (tx - plan.lx), plan.ly + k * (ty - plan.ly)) for k in fractions
+            ]
+            pts.append(self._seen_now(steps, t))
+        ok = np.asarray(foothold_ok(np.concatenate(pts)), dtype=bool).reshape(-1)
+        if ok.shape != (len(legs) * len(fractions),):
             raise GaitError(
                 "GaitGenerator: foothold_ok(xy) must give one True/False per point, "
-                f"got shape {ok.shape} for {len(pts)} points"
+                f"got shape {ok.shape} for {len(legs) * len(fractions)} points"
             )
         n = len(fractions)
         for j, i in enumerate(legs):

@@ -61,8 +61,10 @@ scale of a stiff real contact's give. Checked against a full-3D rigid-body simul
 REST_ITERATIONS = 4
 """At most this many corrections of the tilt per call (from a level start a 10° slope
 is found to 2e-6 rad in three; from the last tick's attitude one is enough)."""
-REST_TOLERANCE_RAD = 1e-9
-"""The fit stops when the tilt still to correct is below this (rad)."""
+REST_LINEAR_RAD = 1e-4
+"""The fit stops when the tilt still to correct is below this (rad): the last turn is
+then applied to first order (its error, the turn squared times a leg's reach, is below
+1e-8 m)."""
 
 _TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
 
@@ -216,22 +218,47 @@ def rest_on_ground(
             f"rest_on_ground: com_body must be (x, y, z) in metres, got shape {com.shape}"
         )
 
+    return _rest(feet, pa, ground, roll, pitch, com, float(tolerance_m))
+
+
+def _rest(
+    feet: FloatArray,
+    pa: FloatArray,
+    ground: Ground,
+    roll: FloatArray,
+    pitch: FloatArray,
+    com: FloatArray,
+    tolerance_m: float,
+    with_margin: bool = True,
+) -> Rest:
+    """:func:`rest_on_ground` on checked arrays of one shape (the loop calls this).
+
+    Without ``with_margin`` the margin is NaN (the sim computes it for the whole log)."""
     for i in range(REST_ITERATIONS + 1):
         f, g, R = _heading_points(feet, pa, roll, pitch, ground)
         d = np.concatenate([f[..., :2], (f[..., 2] - g)[..., None]], axis=-1)
         com_xy = (R @ com)[..., :2]
         A, B, C = _facet(d, com_xy)
-        if i == REST_ITERATIONS or max(np.max(np.abs(A)), np.max(np.abs(B))) < REST_TOLERANCE_RAD:
-            break
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
         Rn = rotation_rpy(-B, A, np.zeros_like(A)) @ R
         pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
         roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
+        if i == REST_ITERATIONS or max(np.max(np.abs(A)), np.max(np.abs(B))) < REST_LINEAR_RAD:
+            break
+    # The last turn is small: to first order it lowers each point d by its height above
+    # the facet's plane (the error is the turn squared times the leg's reach, < 1e-8 m),
+    # and moves the feet by ω × f.
     plane = A[..., None] * d[..., 0] + B[..., None] * d[..., 1] + C[..., None]
-    support = d[..., 2] - plane <= tolerance_m
+    clearance = d[..., 2] - plane
+    support = clearance <= tolerance_m
     z = -C
-    clearance = z[..., None] + f[..., 2] - g
-    below = np.broadcast_to(np.asarray(ground(pa[..., 0], pa[..., 1]), dtype=np.float64), shape)
-    height = z - below
-    margin = stability_margin(f[..., :2], support, np.broadcast_to(com_xy, (*shape, 2)))
-    return Rest(z, height, roll, pitch, support, np.asarray(margin), g, clearance, f)
+    wx, wy = -B[..., None], A[..., None]
+    f = f + np.stack([wy * f[..., 2], -wx * f[..., 2], wx * f[..., 1] - wy * f[..., 0]], axis=-1)
+    com_xy = com_xy + np.stack([A * com[2], B * com[2]], axis=-1)
+    below = np.broadcast_to(np.asarray(ground(pa[..., 0], pa[..., 1]), dtype=np.float64), z.shape)
+    margin = (
+        np.asarray(stability_margin(f[..., :2], support, com_xy))
+        if with_margin
+        else np.full(z.shape, np.nan)
+    )
+    return Rest(z, z - below, roll, pitch, support, margin, g, clearance, f)

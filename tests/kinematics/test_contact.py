@@ -1,0 +1,133 @@
+"""Ground contact from the feet: the supporting set, height, tilt and margin of a resting body."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hexakit.errors import InputError
+from hexakit.gait import GaitGenerator, MotionCommand, stability_margin
+from hexakit.geometry import phantomx
+from hexakit.kinematics import neutral_feet, robot_fk, rotation_rpy
+from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, rest_on_ground
+from hexakit.kinematics.odometry import plane_height_roll_pitch
+
+ROBOT = phantomx()
+H = ROBOT.standing_height
+
+
+def flat(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return np.zeros(np.broadcast(x, y).shape)
+
+
+def test_on_flat_ground_in_mid_stance_the_tripod_supports() -> None:
+    gait = GaitGenerator(ROBOT)
+    for tick in range(1, 400):
+        out = gait.step(0.01, MotionCommand.forward(0.1))
+        psi = (out.phase - np.array(gait.config.table.offsets)) % 1.0
+        if np.all(np.minimum(np.abs(psi - 0.25), np.abs(psi - 0.75)) < 0.1):  # mid-stance
+            rest = rest_on_ground(robot_fk(out.joints, ROBOT), [0.0, 0.0, 0.0], flat)
+            assert rest.support.tolist() == out.stance.tolist(), tick
+            assert float(rest.z_m) == pytest.approx(H, abs=1e-9)
+            assert abs(float(rest.roll)) < 1e-9 and abs(float(rest.pitch)) < 1e-9
+            assert float(rest.margin_m) > 0.05
+
+
+def test_a_level_robot_on_a_ramp_tilts_with_it() -> None:
+    slope = math.tan(math.radians(10.0))
+    for yaw in (0.0, math.pi / 2, 0.7):
+        rest = rest_on_ground(neutral_feet(ROBOT), [1.0, 0.5, yaw], lambda x, y: slope * x)
+        assert rest.support.all()
+        np.testing.assert_allclose(rest.clearance_m, 0.0, atol=1e-6)
+        # The body's z axis is the ramp's normal (−slope, 0, 1)/|·|, seen in the heading frame.
+        z_axis = rotation_rpy(rest.roll, rest.pitch, yaw)[:, 2]
+        np.testing.assert_allclose(
+            z_axis, np.array([-slope, 0, 1]) / math.hypot(1, slope), atol=1e-5
+        )
+        assert float(rest.height_m) == pytest.approx(H / math.cos(math.radians(10.0)), abs=1e-5)
+    rest = rest_on_ground(neutral_feet(ROBOT), [1.0, 0.0, 0.0], lambda x, y: slope * x)
+    assert float(rest.pitch) == pytest.approx(-math.radians(10.0), abs=1e-5)  # nose up
+
+
+def test_short_legs_on_one_side_roll_the_body_onto_them() -> None:
+    feet = neutral_feet(ROBOT)
+    feet[:3, 2] += 0.02  # the right legs (f1-f3) 2 cm shorter: the COM is outside the left three
+    rest = rest_on_ground(feet, [0.0, 0.0, 0.0], flat)
+    assert float(rest.roll) > 0.05  # the right side goes down (REP 103: roll + is left side up)
+    assert rest.support[:3].any() and rest.support[3:].any()
+    assert float(rest.margin_m) > 0.0
+    assert (rest.clearance_m >= -CONTACT_TOLERANCE_M).all()
+
+
+def test_batched_equals_one_by_one() -> None:
+    rng = np.random.default_rng(1)
+    feet = neutral_feet(ROBOT) + rng.uniform(-0.01, 0.01, (5, 6, 3))
+    poses = rng.uniform(-1, 1, (5, 3))
+
+    def bumpy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return 0.01 * np.sin(3 * x) * np.cos(2 * y)
+
+    batch = rest_on_ground(feet, poses, bumpy)
+    for k in range(5):
+        one = rest_on_ground(feet[k], poses[k], bumpy)
+        for a, b in zip(batch, one, strict=True):
+            np.testing.assert_allclose(np.asarray(a)[k], b, atol=1e-6)  # the fit: 1e-6
+
+
+ground_waves = st.tuples(
+    st.floats(-0.02, 0.02), st.floats(-0.1, 0.1), st.floats(0.5, 8.0), st.floats(0.0, 6.3)
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.floats(-0.03, 0.03), min_size=6, max_size=6),
+    st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-math.pi, math.pi)),
+    ground_waves,
+)
+def test_a_supporting_foot_is_always_on_the_ground(
+    dz: list[float], pose: tuple[float, float, float], wave: tuple[float, float, float, float]
+) -> None:
+    amp, slope, k, phase = wave
+
+    def ground(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return np.asarray(slope * x + amp * np.sin(k * x + phase) * np.cos(k * y))
+
+    feet = neutral_feet(ROBOT)
+    feet[:, 2] += np.array(dz)
+    rest = rest_on_ground(feet, pose, ground)
+    assert rest.support.sum() >= 3
+    assert (np.abs(rest.clearance_m[rest.support]) <= CONTACT_TOLERANCE_M).all()
+    assert (rest.clearance_m >= -CONTACT_TOLERANCE_M).all()  # no foot in the ground
+    # The world z of every foot is the body's z plus its tilted offset, over the ground under it.
+    R = rotation_rpy(rest.roll, rest.pitch, pose[2])
+    world = feet @ R.T + np.array([pose[0], pose[1], float(rest.z_m)])
+    np.testing.assert_allclose(
+        world[:, 2] - ground(world[:, 0], world[:, 1]), rest.clearance_m, atol=2e-5
+    )
+    # The margin is that of the supporting feet seen from above, about the COM.
+    seen = stability_margin(rest.feet_heading, rest.support)
+    assert float(rest.margin_m) == pytest.approx(float(seen), abs=1e-12)
+
+
+def test_plane_height_roll_pitch() -> None:
+    feet = neutral_feet(ROBOT)
+    a = math.tan(0.1)
+    feet[:, 2] = -H + a * feet[:, 0]  # a plane rising ahead: the frame is pitched nose down
+    h, roll, pitch = plane_height_roll_pitch(feet, np.ones(6, bool))
+    assert pitch == pytest.approx(0.1) and roll == pytest.approx(0.0, abs=1e-12)
+    assert h == pytest.approx(H * math.cos(0.1))
+    assert np.isnan(plane_height_roll_pitch(feet, [1, 1, 0, 0, 0, 0])).all()
+
+
+def test_bad_input_is_refused() -> None:
+    with pytest.raises(InputError, match="ground must be a callable"):
+        rest_on_ground(neutral_feet(ROBOT), [0, 0, 0], 0.0)  # type: ignore[arg-type]
+    with pytest.raises(InputError, match=r"feet_body must have shape \(\.\.\., 6, 3\)"):
+        rest_on_ground(np.zeros((5, 3)), [0, 0, 0], flat)
+    with pytest.raises(InputError, match=r"tolerance_m must be a height in metres in \(0, 0.1\)"):
+        rest_on_ground(neutral_feet(ROBOT), [0, 0, 0], flat, tolerance_m=-1.0)
