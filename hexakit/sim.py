@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 from hexakit import __version__
 from hexakit.control import JointBank, PIDGains, stance_load_torque
 from hexakit.errors import HexakitError, InputError, ScenarioError
-from hexakit.gait import GaitConfig, GaitGenerator, MotionCommand, gait_by_name
+from hexakit.gait import GaitConfig, GaitGenerator, MotionCommand, gait_by_name, twist_displacement
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
@@ -365,6 +365,7 @@ class Simulation:
         )
         self._support_prev = rest.support
         self._feet_prev = rest.feet_heading
+        self._twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._com = np.array(gait_cfg.com_body_m, dtype=np.float64)
         self._attitude = (float(rest.roll), float(rest.pitch))
         self.robot_band = body_band(self.geometry, float(rest.z_m), *self._attitude)
@@ -437,10 +438,14 @@ class Simulation:
         )
         res = self.joints.advance(out.joints, cfg.servo_substeps, load)
         feet = robot_fk(res.theta, self.geometry)
-        # How the body rests on these feet (planar pose of the last tick: it moves < 2 mm).
+        # How the body rests on these feet, where it will be at the end of the tick (the
+        # last tick's twist carried on: the odometry below needs the rest to make the move).
+        x0, y0, yaw0 = self.world.pose
+        mx, my, mth = twist_displacement(*self._twist, cfg.gait_dt_s)
+        c0, s0 = math.cos(yaw0), math.sin(yaw0)
         rest = _rest(  # rest_on_ground on checked arrays; the margin is the log's to compute
             feet,
-            np.array(self.world.pose),
+            np.array([x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my, yaw0 + mth]),
             self._ground_height,
             np.array(self._attitude[0]),
             np.array(self._attitude[1]),
@@ -464,6 +469,7 @@ class Simulation:
         for _ in range(cfg.world_substeps):
             self.world.step(twist, sub_dt)
         self._feet_prev, self._support_prev = rest.feet_heading, support
+        self._twist = twist
         self.tick += 1
         self.time_s = self.tick * cfg.gait_dt_s
 

@@ -13,7 +13,9 @@ import pytest
 
 from hexakit.gait import MotionCommand
 from hexakit.iwa import Observation
-from hexakit.sim import SimConfig, SimLog, Simulation, fit_rigid_2d, metrics
+from hexakit.kinematics.contact import CONTACT_TOLERANCE_M
+from hexakit.kinematics.odometry import plane_height_roll_pitch
+from hexakit.sim import SimConfig, SimLog, Simulation, body_band, fit_rigid_2d, metrics
 from hexakit.world import parse_scenario
 
 EMPTY = """
@@ -94,7 +96,7 @@ def test_crabbing_moves_sideways() -> None:
     assert abs(log.pose[-1, 0]) < 0.02 and abs(log.pose[-1, 5]) < 0.02
 
 
-def test_body_height_roll_pitch_come_from_the_stance_feet() -> None:
+def test_body_height_roll_pitch_come_from_the_supporting_feet() -> None:
     log = run(MotionCommand(vx=0.05, height=0.01, pitch=0.1), duration=3.0)
     assert log.pose[-1, 2] == pytest.approx(0.12, abs=2e-3)
     assert log.pose[-1, 4] == pytest.approx(0.1, abs=0.01)
@@ -222,3 +224,105 @@ def test_cli_run_json_and_bad_file(tmp_path: Path) -> None:
         proc.stderr.count("\n") == 1
         and "obstacles[0].width must be a positive number" in proc.stderr
     )
+
+
+RAMP = (
+    EMPTY
+    + """
+[terrain]
+kind = "ramp"
+x_start = 0.5
+x_end = 2.5
+rise_m = 0.35265           # 10 degrees: 2 m · tan 10°
+"""
+)
+
+ROUGH = (
+    EMPTY
+    + """
+[terrain]
+kind = "rough"
+amplitude_m = 0.02
+wavelength_m = 0.4
+seed = 0
+"""
+)
+
+
+def local_ground(log: SimLog, text: str) -> np.ndarray:
+    """(T,) the local ground: the plane through the ground under the six feet, at the body
+    centre (world z, m)."""
+    terrain = parse_scenario(text.format(duration=1.0), "t").terrain
+    fw = log.feet_world
+    under = np.stack([fw[..., 0] - log.pose[:, None, 0], fw[..., 1] - log.pose[:, None, 1]], -1)
+    points = np.concatenate([under, terrain.height_at(fw[..., 0], fw[..., 1])[..., None]], -1)
+    h, roll, pitch = plane_height_roll_pitch(points, np.ones(6, bool)).T  # level frame, z = 0
+    return -h * np.sqrt(1 + np.tan(roll) ** 2 + np.tan(pitch) ** 2)
+
+
+def supporting_gap(log: SimLog, text: str) -> np.ndarray:
+    """Height of every supporting foot above the scenario's ground under it, m."""
+    terrain = parse_scenario(text.format(duration=1.0), "t").terrain
+    fw = log.feet_world
+    return (fw[..., 2] - terrain.height_at(fw[..., 0], fw[..., 1]))[log.stance]
+
+
+def test_on_flat_ground_the_tripod_supports_in_mid_stance() -> None:
+    log = run(MotionCommand.forward(0.1), duration=4.0)
+    phase = (log.t / 1.0) % 1.0  # the scene's 1 s cycle; legs 1, 3, 5 stand first
+    mid = log.t > 1.0
+    first = mid & (np.abs(phase - 0.25) < 0.1)
+    second = mid & (np.abs(phase - 0.75) < 0.1)
+    assert (log.stance[first] == [True, False, True, False, True, False]).all()
+    assert (log.stance[second] == [False, True, False, True, False, True]).all()
+    np.testing.assert_allclose(log.pose[mid, 2], 0.11, atol=3e-4)  # the joints' sag
+
+
+def test_walking_up_a_ten_degree_ramp() -> None:
+    log = run(MotionCommand.forward(0.1), duration=14.0, text=RAMP)
+    on_slope = (log.pose[:, 0] > 0.8) & (log.pose[:, 0] < 2.2)
+    assert on_slope.sum() > 300 and log.pose[-1, 0] > 1.2  # it climbs
+    height = log.pose[:, 2] - local_ground(log, RAMP)
+    np.testing.assert_allclose(height[on_slope], 0.11, atol=3e-3)  # the command's height
+    # Nose up (REP 103: pitch − ), following the slope; 10° is within the 15° limit.
+    np.testing.assert_allclose(log.pose[on_slope, 4], -math.radians(10), atol=math.radians(1))
+    assert (np.abs(supporting_gap(log, RAMP)) <= CONTACT_TOLERANCE_M + 2e-4).all()
+
+
+def test_walking_over_rough_ground() -> None:
+    log = run(MotionCommand.forward(0.1), duration=10.0, text=ROUGH)
+    assert log.pose[-1, 0] > 0.9 and abs(log.pose[-1, 1]) < 0.1
+    steady = log.t > 2.0
+    height = log.pose[:, 2] - local_ground(log, ROUGH)
+    np.testing.assert_allclose(height[steady], 0.11, atol=3e-3)
+    assert (np.abs(supporting_gap(log, ROUGH)) <= CONTACT_TOLERANCE_M + 2e-4).all()
+    assert (log.stability_margin >= 0.0).all()  # the body rests on feet holding its COM
+
+
+def test_the_robot_band_is_the_tilted_body_slab() -> None:
+    robot = Simulation(parse_scenario(EMPTY.format(duration=1.0), "t")).geometry
+    low, high = body_band(robot, 0.11, 0.0, 0.0)
+    assert (low, high) == pytest.approx((0.11 - 0.02, 0.11 + 0.02))  # 4 cm thick, level
+    low, high = body_band(robot, 0.11, 0.0, -math.radians(10))  # nose up on a ramp
+    reach = 0.12 * math.sin(math.radians(10)) + 0.02 * math.cos(math.radians(10))
+    assert (low, high) == pytest.approx((0.11 - reach, 0.11 + reach))
+    sim = Simulation(parse_scenario(RAMP.format(duration=1.0), "t"), Fixed(MotionCommand()))
+    sim.run()
+    assert sim.robot_band == pytest.approx(body_band(robot, *sim.log().pose[-1, 2:5]))
+
+
+def test_the_body_moves_as_a_3d_rigid_body_simulation_says() -> None:
+    """hexakit's body displacement per gait cycle against MuJoCo driven by the same joint
+    angles (benchmarks/reference_3d.py): within 5%."""
+    pytest.importorskip("mujoco")
+    import importlib.util
+
+    path = Path(__file__).parent.parent / "benchmarks" / "reference_3d.py"
+    spec = importlib.util.spec_from_file_location("reference_3d", path)
+    assert spec is not None and spec.loader is not None
+    reference = importlib.util.module_from_spec(spec)
+    sys.modules["reference_3d"] = reference  # its dataclasses look themselves up there
+    spec.loader.exec_module(reference)
+    row = reference.compare(MotionCommand.forward(0.1), "walk", duration_s=5.0)
+    assert row.error < 0.05
+    assert row.reference.dx == pytest.approx(0.1, rel=0.1)  # the reference walks, too

@@ -46,7 +46,8 @@ xy → the ground's world z) where the ground is; without it the ground is flat,
   the way from lift-off (to 3/4, 1/2, 1/4 of it, or back to the lift-off point) until
   the point is allowed; the check is repeated when the command changes the target.
 * **Body height and levelling.** The body keeps the command's height above the *local
-  ground* (the least-squares plane through the gait's stance feet, at the body centre)
+  ground* (the least-squares plane through the ground under the six feet: the stance
+  feet's own, and under each swinging foot; at the body centre)
   and levels itself to that plane: its roll and pitch follow the plane's, each limited to
   ``max_level_rad``, with the command's own roll and pitch on top. Every pose change is
   slewed, and a pose is applied only when its stability margin (the stance feet's
@@ -330,7 +331,7 @@ class GaitGenerator:
         c = self.config
         self._target = _Target(MotionCommand(), np.zeros(3), np.zeros(4), 1.0, 1.0, c.step_height_m)
         self._pose: tuple[float, ...] = tuple(
-            self._pose_goal(np.zeros(4), np.array(self._feet), np.ones(6, bool)).tolist()
+            self._pose_goal(np.zeros(4), np.array(self._feet)).tolist()
         )
         self._touchdown: list[list[float]] = self._neutral.tolist()
         self._touchdown_twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -489,19 +490,19 @@ class GaitGenerator:
         self._target = _Target(command, twist * scale, pose, scale, pose_scale, h)
         self._step_clipped = command.step_height is not None and h < command.step_height
 
-    def _pose_goal(self, offsets: FloatArray, feet: FloatArray, down: BoolArray) -> FloatArray:
+    def _pose_goal(self, offsets: FloatArray, footprint: FloatArray) -> FloatArray:
         """The pose (height, roll, pitch, yaw) to slew to: ``offsets`` over the local ground.
 
-        The local ground is the least-squares plane through the stance feet ``feet[down]``
-        (walking frame): the body goes to the offsets' height above it at the body centre, and
+        The local ground is the least-squares plane through ``footprint`` (6, 3): the
+        ground under the six feet, walking frame (the stance feet stand on it; under a
+        swinging foot it changes smoothly, so the plane does not jump at a tripod
+        switch). The body goes to the offsets' height above it at the body centre, and
         to its roll and pitch (each limited to ``max_level_rad``) plus the offsets'.
         """
-        z = feet[down, 2]
-        if len(z) and (z == z[0]).all():  # level ground under the feet (flat): no fit
+        z = footprint[:, 2]
+        if (z == z[0]).all():  # level ground under the feet (flat): no fit
             return np.asarray(offsets + np.array([z[0] - self._ground_z, 0.0, 0.0, 0.0]))
-        if down.sum() < 3:
-            return offsets
-        h, roll, pitch = plane_height_roll_pitch(feet, down)
+        h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
         if not math.isfinite(h):
             return offsets
         lim = self.config.max_level_rad
@@ -640,26 +641,28 @@ class GaitGenerator:
             swing_s.append(s_new)
             if u > 0.5:
                 probe.append(i)
-        if probe:
+        # The ground under every foot (walking frame): for touch-down and for levelling.
+        if ground is None:
+            under = [flat] * 6
+        else:
+            under = self._ground_in_walk(ground, np.array([f[:2] for f in feet]))
+        for i in probe:
             # Touch-down: a descending foot at or below the ground under it lands there.
-            if ground is None:
-                below = [flat] * len(probe)
-            else:
-                below = self._ground_in_walk(ground, np.array([feet[i][:2] for i in probe]))
-            for i, g in zip(probe, below, strict=True):
-                plan = plans[i]
-                assert plan is not None
-                if feet[i][2] <= g or feet[i][2] <= plan.floor:
-                    feet[i][2] = max(g, plan.floor)
-                    stance[i] = True
-                    plans[i] = None
+            plan = plans[i]
+            assert plan is not None
+            if feet[i][2] <= under[i] or feet[i][2] <= plan.floor:
+                feet[i][2] = max(under[i], plan.floor)
+                stance[i] = True
+                plans[i] = None
         self._swing_phase = in_swing
 
         feet_walk = np.array(feet)
         down = np.array(stance)
         self._stance = stance
         prev_pose = self._pose
-        goal = self._pose_goal(target.pose, feet_walk, down)
+        footprint = feet_walk.copy()
+        footprint[:, 2] = under
+        goal = self._pose_goal(target.pose, footprint)
         rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
         pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
         margin = math.nan
