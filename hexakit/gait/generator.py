@@ -466,12 +466,17 @@ class GaitGenerator:
         )
 
     def _step_height_for(self, command: MotionCommand, pose: FloatArray) -> float:
-        """The command's step height, lowered (to 1%) until the swing at rest fits."""
+        """The command's step height, lowered (to 1%) until the swing fits at the command's
+        velocity: walking comes first, so a step too high for the stride is lowered, never
+        the stride for the step (a step the configured height cannot beat stays at it)."""
         h0 = self.config.step_height_m
         h = h0 if command.step_height is None else command.step_height
-        if h <= h0 or self._stroke_ok(np.zeros(3), pose, h):
+        twist = command.twist
+        if h <= h0 or self._stroke_ok(twist, pose, h):
             return h
-        k = self._largest_scale(lambda k: self._stroke_ok(np.zeros(3), pose, h0 + k * (h - h0)))
+        if not self._stroke_ok(twist, pose, h0 + 0.01 * (h - h0)):
+            return h0
+        k = self._largest_scale(lambda k: self._stroke_ok(twist, pose, h0 + k * (h - h0)))
         return h0 + k * (h - h0)
 
     def _set_target(self, command: MotionCommand) -> None:
