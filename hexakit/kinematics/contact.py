@@ -97,33 +97,34 @@ class Rest(NamedTuple):
 def _facet(d: FloatArray, com_xy: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     """The lower-hull facet of the points ``d`` (..., 6, 3) met by the vertical through
     ``com_xy`` (..., 2): its plane z = A·x + B·y + C as (A, B, C), each (...)."""
-    p0, p1, p2 = (d[..., _TRIPLES[:, k], :] for k in range(3))  # (..., 20, 3)
-    n = np.cross(p1 - p0, p2 - p0)
-    flat = np.abs(n[..., 2]) > 1e-12  # the triple spans an area seen from above
-    nz = np.where(flat, n[..., 2], 1.0)
-    A, B = -n[..., 0] / nz, -n[..., 1] / nz
-    C = p0[..., 2] - A * p0[..., 0] - B * p0[..., 1]
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    i, j, k = _TRIPLES.T
+    x0, y0, z0 = x[..., i], y[..., i], z[..., i]  # (..., 20): every triple of feet
+    ax, ay, az = x[..., j] - x0, y[..., j] - y0, z[..., j] - z0
+    bx, by, bz = x[..., k] - x0, y[..., k] - y0, z[..., k] - z0
+    nz = ax * by - ay * bx  # the normal (a × b); nz is the triangle's doubled area from above
+    flat = np.abs(nz) > 1e-12  # the triple spans an area seen from above
+    nz = np.where(flat, nz, 1.0)
+    A, B = -(ay * bz - az * by) / nz, -(az * bx - ax * bz) / nz
+    C = z0 - A * x0 - B * y0
     # Every foot on or above the plane: a facet of the lower hull.
-    plane_z = A[..., None] * d[..., None, :, 0] + B[..., None] * d[..., None, :, 1] + C[..., None]
-    lower = flat & np.all(d[..., None, :, 2] >= plane_z - 1e-9, axis=-1)
+    plane_z = A[..., None] * x[..., None, :] + B[..., None] * y[..., None, :] + C[..., None]
+    lower = flat & np.all(z[..., None, :] >= plane_z - 1e-9, axis=-1)
     # Barycentric coordinates of the COM in the triple's triangle (seen from above).
-    e1, e2 = p1[..., :2] - p0[..., :2], p2[..., :2] - p0[..., :2]
-    r = com_xy[..., None, :] - p0[..., :2]
-    det = np.where(flat, e1[..., 0] * e2[..., 1] - e1[..., 1] * e2[..., 0], 1.0)
-    u = (r[..., 0] * e2[..., 1] - r[..., 1] * e2[..., 0]) / det
-    v = (e1[..., 0] * r[..., 1] - e1[..., 1] * r[..., 0]) / det
+    rx, ry = com_xy[..., 0:1] - x0, com_xy[..., 1:2] - y0
+    u = (rx * by - ry * bx) / nz
+    v = (ax * ry - ay * rx) / nz
     inside = np.minimum(np.minimum(u, v), 1.0 - u - v)  # >= 0 inside the triangle
     # The facet under the COM; if the COM is outside every one (the body would tip),
     # the lower facet it is nearest.
-    score = np.where(lower, inside, -np.inf)
-    best = np.argmax(score, axis=-1)[..., None]
-    pick = [np.take_along_axis(v_, best, axis=-1)[..., 0] for v_ in (A, B, C)]
-    any_lower = lower.any(axis=-1)
-    lowest = d[..., 2].min(axis=-1)  # no facet at all (feet collinear): level, lowest foot
+    best = np.argmax(np.where(lower, inside, -np.inf), axis=-1)[..., None, None]
+    abc = np.take_along_axis(np.stack([A, B, C], axis=-1), best, axis=-2)[..., 0, :]
+    found = lower.any(axis=-1)
+    lowest = z.min(axis=-1)  # no facet at all (feet collinear): level, on the lowest foot
     return (
-        np.where(any_lower, pick[0], 0.0),
-        np.where(any_lower, pick[1], 0.0),
-        np.where(any_lower, pick[2], lowest),
+        np.where(found, abc[..., 0], 0.0),
+        np.where(found, abc[..., 1], 0.0),
+        np.where(found, abc[..., 2], lowest),
     )
 
 
