@@ -5,6 +5,11 @@ matplotlib).
 - :mod:`~hexakit.kinematics.leg` -- Table 1: one leg's FK, analytic IK (Eq. 4-10),
   Jacobian, reach, joint limits and workspace. Its docstring draws the conventions.
 - :mod:`~hexakit.kinematics.body` -- the 18-joint robot and its body pose.
+- :mod:`~hexakit.kinematics.support` -- support polygon and static stability margin.
+- :mod:`~hexakit.kinematics.contact` -- how the body rests on its feet and the ground:
+  the supporting feet, height, roll, pitch and margin.
+- :mod:`~hexakit.kinematics.odometry` -- the body's planar motion from its supporting
+  feet, and the plane through some feet.
 
 Every function takes SI units and radians, says its frame, and broadcasts over
 leading axes: joint angles are ``(..., 3)`` for a leg and ``(..., 6, 3)`` for the
@@ -27,6 +32,7 @@ from hexakit.kinematics.body import (
     rotation_rpy,
     world_to_body,
 )
+from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, Rest, rest_on_ground
 from hexakit.kinematics.dh import dh_chain, dh_frames, dh_transform
 from hexakit.kinematics.leg import (
     leg_fk,
@@ -37,19 +43,24 @@ from hexakit.kinematics.leg import (
     sample_workspace,
     within_limits,
 )
+from hexakit.kinematics.odometry import fit_rigid_2d, plane_height_roll_pitch
+from hexakit.kinematics.support import stability_margin, support_polygon
 
 __all__ = [
+    "CONTACT_TOLERANCE_M",
     "DHTable",
     "HexapodGeometry",
     "InputError",
     "JointLimitError",
     "LegGeometry",
+    "Rest",
     "UnreachableError",
     "body_to_leg",
     "body_to_world",
     "dh_chain",
     "dh_frames",
     "dh_transform",
+    "fit_rigid_2d",
     "leg_fk",
     "leg_ik",
     "leg_jacobian",
@@ -58,14 +69,18 @@ __all__ = [
     "leg_to_body",
     "neutral_feet",
     "phantomx",
+    "plane_height_roll_pitch",
     "pose_matrix",
     "reachable",
+    "rest_on_ground",
     "robot_fk",
     "robot_ik",
     "robot_joint_frames",
     "robot_points",
     "rotation_rpy",
     "sample_workspace",
+    "stability_margin",
+    "support_polygon",
     "within_limits",
     "world_to_body",
 ]
