@@ -158,5 +158,5 @@ assert readings[0].distance < 1.0 and readings[2].distance < 1.0  # front and R2
 assert readings[5].distance == 1.0  # L2 does not see the 5 cm box
 assert np.allclose(fit_rigid_2d(feet, feet_after), (dx, dy, dth), atol=1e-12)
 assert m["collisions"] == 1 and abs(log.pose[-1, 0] - (0.95 - world.radius)) < 3e-3
-assert log.twist[-1, 0] > 0.1  # the feet still walk while the body is held at the wall
+assert log.twist[-100:, 0].mean() > 0.1  # the feet still walk while the body is held at the wall
 print("tutorial 06: all checkpoints passed")
