@@ -95,10 +95,17 @@ class ServoModel:
         Returns
         -------
         theta, omega, applied_torque : ndarrays
+            rad, rad/s and N·m after the step.
+
+        This is the one implementation of the servo equations:
+        :class:`~hexakit.control.joints.JointBank` runs it, and builds its exact
+        multi-period maps from it. It checks nothing (it runs inside the servo loop).
         """
-        tau = np.clip(torque, -self.torque_limit_nm, self.torque_limit_nm)
+        # np.minimum(np.maximum(...)) is np.clip without its per-call overhead.
+        tau_max, w_max = self.torque_limit_nm, self.speed_limit_radps
+        tau = np.minimum(np.maximum(torque, -tau_max), tau_max)
         accel = (tau - self.damping_nms * omega + external_torque) / self.inertia_kgm2
-        omega = np.clip(omega + accel * dt, -self.speed_limit_radps, self.speed_limit_radps)
+        omega = np.minimum(np.maximum(omega + accel * dt, -w_max), w_max)
         return theta + omega * dt, omega, tau
 
 
@@ -126,13 +133,14 @@ def stance_load_torque(
     """
     qa = np.asarray(q, dtype=np.float64)
     s = np.asarray(stance, dtype=bool)
-    n = np.maximum(s.sum(axis=-1, keepdims=True), 1)
-    fz = np.where(s, body_mass_kg * GRAVITY_MPS2 / n, 0.0)  # (..., 6), newtons
+    n = np.maximum(np.add.reduce(s, axis=-1, keepdims=True), 1)
+    fz = s * (body_mass_kg * GRAVITY_MPS2 / n)  # (..., 6), newtons; 0 on a swing leg
     # Jᵀ·(0, 0, fz) needs only the Jacobian's z row, ∂z/∂q (see leg_jacobian):
     # (0, Lf cos θ2 + Lt cos(θ2 + θ3), Lt cos(θ2 + θ3)).
-    lf, lt = geometry.link_lengths[:, 1], geometry.link_lengths[:, 2]
-    lt_c23 = lt * np.cos(qa[..., 1] + qa[..., 2])
+    lengths = geometry.link_lengths
+    t2 = qa[..., 1]
+    lt_c23 = lengths[:, 2] * np.cos(t2 + qa[..., 2])
     tau = np.zeros(qa.shape)
-    tau[..., 1] = fz * (lf * np.cos(qa[..., 1]) + lt_c23)
-    tau[..., 2] = fz * lt_c23
+    np.multiply(fz, lengths[:, 1] * np.cos(t2) + lt_c23, out=tau[..., 1])
+    np.multiply(fz, lt_c23, out=tau[..., 2])
     return tau

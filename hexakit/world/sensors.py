@@ -1,15 +1,51 @@
-"""Ray-cast proximity sensors (paper §2: one at the front, three on each side).
+"""Ray-cast proximity sensors (paper §2: one at the front, three on each side), in 3D.
 
-Each sensor is mounted on the body at (x, y) and a yaw, in the body frame (REP 103),
-at a height above the ground; it sees only obstacles taller than that height. A beam
-of ``rays`` rays spread over ``beam_width`` reports the nearest hit. Readings are
-metres from the sensor, the range when nothing is in it, with optional Gaussian noise
-drawn from an explicit, seeded generator.
+Each sensor is mounted on the body at (x, y) and a yaw, in the body frame (REP 103), at
+a height above the ground, and its beam may tilt (``tilt``, rad, **positive down**): at a
+distance s along the beam its height is ``height − s·sin(tilt)``. A beam sees an obstacle
+where that height is inside the obstacle's z-range [z_min, height] (a horizontal beam at
+0.10 m sees what is taller than 0.10 m and starts below it), and meets the ground where
+its height falls to the ground's (rising ground, a ramp). A beam of ``rays`` rays spread
+over ``beam_width`` (in the body's plane, all at the same tilt) reports the nearest hit.
+Readings are metres from the sensor along the beam, the range when nothing is in it, with
+optional Gaussian noise drawn from an explicit, seeded generator.
 
 The paper's names: D is the front sensor; DR1, DR2, DR3 and DL1, DL2, DL3 are the right
 and left side sensors, front to rear, one by each leg. hexakit calls them ``front``,
 ``R1``...``R3``, ``L1``...``L3``; an optional ``rear`` sensor (beyond the paper) looks
-backward, for reversing safely.
+backward, for reversing safely. These seven (eight) are horizontal at 0.10 m.
+
+What the robot would hit (beyond the paper; :func:`front_extras`, ``[sensors] extra_front =
+true``). The paper's beams at 0.10 m miss everything lower (a 5 cm bar) and everything that
+starts higher (a table top at 0.125 m that the standing robot's knees, at 0.138 m, would
+hit), so five more beams share the front sensor's mount and cone (70°, the robot's width
+at Dmin). Three are level, at the heights that decide what the robot can do: a level beam
+that reads its full range *proves* its height free ahead, one that reads short saw
+something at its height:
+
+================  =======  ======  ========================================================
+name              height   tilt    what it tells
+================  =======  ======  ========================================================
+``front_low``     0.10 m   10° ↓   meets the ground 0.58 m ahead (its range, beyond the
+                                   IWA's Dmin + hysteresis, 0.53 m: on flat ground it reads
+                                   "clear"); anything standing on the ground nearer, and
+                                   rising ground (a hit at height 0.10 − d·sin 10°)
+``front_foot``    0.04 m   0°      free: what ``front_low`` sees is lower than 4 cm, low
+                                   enough to step over (a 6 cm swing clears it)
+``front_crouch``  0.12 m   0°      free: there is room for the crouched robot (its top
+                                   0.138 − 0.03 m, plus a margin)
+``front_high``    0.14 m   0°      sees what the standing robot's top (its knees) would
+                                   hit: an overhang, as early as a wall
+``front_up``      0.10 m   15° ↑   the underside of an overhang, z = 0.10 + d·sin 15°
+                                   (up to 0.36 m at 1 m): how much room there is below it
+================  =======  ======  ========================================================
+
+A controller tells the cases apart by which beams see what (a hit's height is
+``height − d·sin(tilt)``; :class:`~hexakit.iwa.interface.SensorInfo` gives both): hits
+below a free ``front_foot`` → step over; hits above a free ``front_crouch`` (``front_high``,
+``front_up``) → crouch under; ``front`` or ``front_foot`` and ``front_high`` together → a wall,
+go around. On flat ground every extra beam reads its range, so a controller that knows
+nothing of them (and takes a reading below the range for an obstacle) sees nothing there.
 """
 
 from __future__ import annotations
@@ -23,11 +59,46 @@ from numpy.typing import NDArray
 
 from hexakit.errors import InputError
 from hexakit.geometry import HexapodGeometry
-from hexakit.world.world import World
+from hexakit.world.world import GROUND, NOTHING, World
 
 FloatArray = NDArray[np.float64]
 
-NOTHING = -2  # the obstacle index of a reading that hit nothing
+__all__ = [
+    "FRONT_CROUCH_M",
+    "FRONT_FOOT_M",
+    "FRONT_HIGH_M",
+    "FRONT_LOW_TILT",
+    "FRONT_UP_TILT",
+    "GROUND",
+    "NOTHING",
+    "BeamRays",
+    "BodyRays",
+    "ProximityReading",
+    "ProximitySensors",
+    "SensorMount",
+    "beam_rays",
+    "body_rays",
+    "front_extras",
+    "paper_layout",
+    "world_rays",
+]
+
+FRONT_LOW_TILT = math.radians(10.0)
+"""``front_low``'s tilt (rad, down): from 0.10 m it meets flat ground 0.58 m ahead, beyond
+the IWA's Dmin plus its hysteresis (0.53 m), so on flat ground it never reads nearer
+than what the controllers take for a clear front."""
+FRONT_UP_TILT = math.radians(-15.0)
+"""``front_up``'s tilt (rad; negative: up)."""
+FRONT_FOOT_M = 0.04
+"""``front_foot``'s height (m): the highest obstacle the robot steps over is below it."""
+FRONT_CROUCH_M = 0.12
+"""``front_crouch``'s height (m): the crouched robot's top (0.108 m) plus a margin."""
+FRONT_HIGH_M = 0.14
+"""``front_high``'s height (m): the standing robot's top, its knees (0.138 m). An
+overhang above it clears the standing robot; one below it (and above ``front_crouch``)
+is one to crouch under."""
+MAX_TILT = math.radians(80.0)
+"""The steepest beam (rad, up or down)."""
 
 
 @dataclass(frozen=True)
@@ -41,14 +112,18 @@ class SensorMount:
     yaw : float, rad
         Direction of the beam's centre, from body +x, counter-clockwise.
     height : float, m
-        Mount height above the ground; only taller obstacles are seen.
+        Mount height above the ground under the body when the body stands at its
+        nominal height (:meth:`ProximitySensors.read` moves it with the body).
     range_m : float, m
+        How far along the beam it looks (slant).
     beam_width : float, rad
         Full angle of the beam (0: a single ray).
     rays : int
         Rays across the beam (1 when ``beam_width`` is 0).
     noise_std_m : float, m
         Standard deviation of the Gaussian noise on each reading.
+    tilt : float, rad
+        Pitch of the beam, positive down (0: horizontal), within ±80°.
     """
 
     name: str
@@ -60,9 +135,10 @@ class SensorMount:
     beam_width: float = 0.0
     rays: int = 1
     noise_std_m: float = 0.0
+    tilt: float = 0.0
 
     def __post_init__(self) -> None:
-        for field in ("x", "y", "yaw", "height", "range_m", "beam_width", "noise_std_m"):
+        for field in ("x", "y", "yaw", "height", "range_m", "beam_width", "noise_std_m", "tilt"):
             v = getattr(self, field)
             if not math.isfinite(v):
                 raise InputError(f"sensor {self.name!r}: {field} must be finite, got {v!r}")
@@ -71,6 +147,11 @@ class SensorMount:
         if self.beam_width < 0 or self.noise_std_m < 0 or self.rays < 1:
             raise InputError(
                 f"sensor {self.name!r}: beam_width and noise_std_m must be >= 0 and rays >= 1"
+            )
+        if abs(self.tilt) > MAX_TILT:
+            raise InputError(
+                f"sensor {self.name!r}: tilt must be within ±{math.degrees(MAX_TILT):g}° "
+                f"(rad, positive down), got {self.tilt!r}"
             )
 
 
@@ -85,7 +166,10 @@ class ProximityReading(NamedTuple):
     y: float
     """Hit point (world frame, m); NaN when nothing is seen."""
     obstacle: int
-    """Index of the obstacle seen; −1 an arena wall; −2 (NOTHING) when nothing is seen."""
+    """Index of the obstacle seen; −1 an arena wall; −3 (GROUND) the terrain; −2 (NOTHING)
+    when nothing is seen."""
+    z: float = math.nan
+    """Hit point (world z, m); NaN when nothing is seen."""
 
 
 def paper_layout(
@@ -129,6 +213,146 @@ def paper_layout(
     return tuple(mounts)
 
 
+def front_extras(
+    geometry: HexapodGeometry,
+    *,
+    range_m: float = 1.0,
+    height: float = 0.10,
+    beam_width: float = math.radians(70.0),
+    rays: int = 9,
+    noise_std_m: float = 0.0,
+    foot_height: float = FRONT_FOOT_M,
+    crouch_height: float = FRONT_CROUCH_M,
+    high_height: float = FRONT_HIGH_M,
+    low_tilt: float = FRONT_LOW_TILT,
+    up_tilt: float = FRONT_UP_TILT,
+) -> tuple[SensorMount, ...]:
+    """The five beams that see what the robot would hit (the module's table), on the front
+    sensor's mount and cone: ``front_low``, ``front_foot``, ``front_crouch``,
+    ``front_high``, ``front_up``. ``height`` is the tilted beams' mount height.
+
+    ``front_low``'s range is where it meets flat ground, ``height / sin(low_tilt)`` (or
+    ``range_m`` if nearer): it cannot see farther on flat ground, and reading its range
+    means "flat ground ahead, nothing on it".
+    """
+    if not 0.0 < low_tilt <= MAX_TILT or not -MAX_TILT <= up_tilt < 0.0:
+        raise InputError(
+            "front_extras: low_tilt must be in (0°, 80°] (down) and up_tilt in [-80°, 0°) (up)"
+        )
+    front_x = max(x for x, _ in geometry.outline)
+    ground_m = height / math.sin(low_tilt) if height > 0 else range_m
+
+    def beam(name: str, h: float, reach: float, tilt: float = 0.0) -> SensorMount:
+        return SensorMount(name, front_x, 0.0, 0.0, h, reach, beam_width, rays, noise_std_m, tilt)
+
+    return (
+        beam("front_low", height, min(range_m, ground_m), low_tilt),
+        beam("front_foot", foot_height, range_m),
+        beam("front_crouch", crouch_height, range_m),
+        beam("front_high", high_height, range_m),
+        beam("front_up", height, range_m, up_tilt),
+    )
+
+
+class BeamRays(NamedTuple):
+    """Every ray of a set of beams, in the world (:func:`beam_rays`)."""
+
+    start: FloatArray
+    """``(n, 3)`` where each ray starts, world frame, m."""
+    bearing: FloatArray
+    """``(n,)`` direction in the plane, rad, world frame."""
+    tilt: FloatArray
+    """``(n,)`` pitch, rad, positive down."""
+    length: FloatArray
+    """``(n,)`` m along the ray: its beam's range."""
+    owner: NDArray[np.intp]
+    """``(n,)`` the index of the beam (mount) each ray belongs to."""
+
+
+class BodyRays(NamedTuple):
+    """Every ray of a set of beams in the body frame (:func:`body_rays`), one row a ray."""
+
+    x: FloatArray
+    """``(n,)`` mount x, m, body frame."""
+    y: FloatArray
+    """``(n,)`` mount y, m, body frame."""
+    height: FloatArray
+    """``(n,)`` mount height, m (see :class:`SensorMount`)."""
+    yaw: FloatArray
+    """``(n,)`` the beam centre's yaw, rad, body frame."""
+    offset: FloatArray
+    """``(n,)`` the ray's yaw from the beam's centre, rad."""
+    tilt: FloatArray
+    """``(n,)`` pitch, rad, positive down."""
+    length: FloatArray
+    """``(n,)`` range, m."""
+    owner: NDArray[np.intp]
+    """``(n,)`` the index of the mount each ray belongs to (rays of a mount are together)."""
+
+
+def body_rays(mounts: tuple[SensorMount, ...], centre_only: bool = False) -> BodyRays:
+    """The rays of ``mounts`` in the body frame: each beam's ``rays`` spread evenly over
+    its ``beam_width`` (one ray along the centre when the width is 0 or ``centre_only``)."""
+    rows = []
+    for i, m in enumerate(mounts):
+        n = 1 if centre_only or m.beam_width == 0 else m.rays
+        for k in range(n):
+            off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
+            rows.append((m.x, m.y, m.height, m.yaw, off, m.tilt, m.range_m, i))
+    t = np.array(rows, dtype=np.float64).reshape(-1, 8)
+    c = [t[:, j].copy() for j in range(7)]
+    return BodyRays(c[0], c[1], c[2], c[3], c[4], c[5], c[6], t[:, 7].astype(np.intp))
+
+
+def world_rays(
+    body: BodyRays,
+    pose: tuple[float, float, float],
+    base_z: float,
+    roll: float = 0.0,
+    pitch: float = 0.0,
+) -> BeamRays:
+    """Body-frame rays (:func:`body_rays`) on a body at ``pose`` (x, y, yaw: m, m, rad,
+    world frame), in the world.
+
+    A mount's beam starts at world z ``base_z + height`` (``base_z``: the ground under
+    the body plus how far the body stands above its nominal height). ``roll`` and
+    ``pitch`` (rad, REP 103: pitch positive nose down) turn the mounts and the beams
+    about the body centre: R = Rz(yaw)·Ry(pitch)·Rx(roll). The one home of the beams'
+    geometry: the sensors read along these rays and the plots draw them.
+    """
+    x0, y0, yaw0 = pose
+    c0, s0 = math.cos(yaw0), math.sin(yaw0)
+    if roll == 0.0 and pitch == 0.0:
+        mx, my, mz = body.x, body.y, np.zeros(len(body.x))
+        bearing = yaw0 + body.yaw + body.offset
+        tilt = body.tilt
+    else:
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        rot = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+        mx, my, mz = rot @ np.stack([body.x, body.y, np.zeros(len(body.x))])
+        a, t = body.yaw + body.offset, body.tilt
+        u = rot @ np.stack([np.cos(t) * np.cos(a), np.cos(t) * np.sin(a), -np.sin(t)])
+        bearing = yaw0 + np.arctan2(u[1], u[0])
+        tilt = np.arcsin(np.clip(-u[2], -1.0, 1.0))
+    start = np.column_stack(
+        [x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my, base_z + body.height + mz]
+    )
+    return BeamRays(start, np.asarray(bearing), np.asarray(tilt), body.length, body.owner)
+
+
+def beam_rays(
+    mounts: tuple[SensorMount, ...],
+    pose: tuple[float, float, float],
+    base_z: float,
+    roll: float = 0.0,
+    pitch: float = 0.0,
+    centre_only: bool = False,
+) -> BeamRays:
+    """The rays of ``mounts`` on a body at ``pose``, in the world: :func:`world_rays` of
+    :func:`body_rays` (``centre_only``: one ray per beam, along its centre, for drawing)."""
+    return world_rays(body_rays(mounts, centre_only), pose, base_z, roll, pitch)
+
+
 class ProximitySensors:
     """A set of mounted sensors reading a :class:`~hexakit.world.world.World`.
 
@@ -147,34 +371,57 @@ class ProximitySensors:
         self.mounts = tuple(mounts)
         self.names = tuple(s.name for s in mounts)
         self.rng = rng
+        self._body_rays = body_rays(self.mounts)
+        counts = np.bincount(self._body_rays.owner, minlength=len(self.mounts))
+        ends = np.cumsum(counts)
+        self._slices = [slice(int(e - c), int(e)) for c, e in zip(counts, ends, strict=True)]
 
-    def read(self, world: World) -> list[ProximityReading]:
-        """Every sensor's reading, in mount order."""
+    def read(
+        self,
+        world: World,
+        height_offset_m: float = 0.0,
+        roll: float = 0.0,
+        pitch: float = 0.0,
+    ) -> list[ProximityReading]:
+        """Every sensor's reading, in mount order.
+
+        Parameters
+        ----------
+        world : World
+        height_offset_m : float, m
+            How far the body stands above its nominal height (negative: crouched). A
+            beam starts at world z = terrain under the body centre + ``height`` + this.
+        roll, pitch : float, rad
+            The body's roll and pitch (REP 103: pitch positive nose down). They turn every
+            beam and mount about the body centre (the mounts' heights differ from the
+            body's by millimetres, which is neglected): a body pitched up a ramp looks
+            along it.
+        """
         x0, y0, yaw0 = world.pose
-        c0, s0 = math.cos(yaw0), math.sin(yaw0)
+        base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
+        rays = world_rays(self._body_rays, (x0, y0, yaw0), base, roll, pitch)
+        hits = world.raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
         out = []
-        for m in self.mounts:
-            sx, sy = x0 + c0 * m.x - s0 * m.y, y0 + s0 * m.x + c0 * m.y
-            best = None
-            n = m.rays if m.beam_width > 0 else 1
-            for k in range(n):
-                off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
-                a = yaw0 + m.yaw + off
-                hit = world.raycast(
-                    (sx, sy), (sx + m.range_m * math.cos(a), sy + m.range_m * math.sin(a)), m.height
-                )
-                if hit is not None and (best is None or hit.distance < best.distance):
-                    best = hit
-            if best is None:
+        dist, what, point = hits.distance.tolist(), hits.obstacle.tolist(), hits.point.tolist()
+        for m, rows in zip(self.mounts, self._slices, strict=True):
+            j = min(range(rows.start, rows.stop), key=dist.__getitem__)  # the first nearest
+            if what[j] == NOTHING:
                 reading = ProximityReading(m.range_m, math.nan, math.nan, NOTHING)
             else:
-                reading = ProximityReading(best.distance, best.x, best.y, best.obstacle)
+                x, y, z = point[j]
+                reading = ProximityReading(min(dist[j], m.range_m), x, y, what[j], z)
             if m.noise_std_m > 0 and self.rng is not None:
                 noisy = reading.distance + self.rng.normal(0.0, m.noise_std_m)
                 reading = reading._replace(distance=float(min(max(noisy, 0.0), m.range_m)))
             out.append(reading)
         return out
 
-    def distances(self, world: World) -> FloatArray:
-        """The readings' distances as an array ``(n_sensors,)``, metres."""
-        return np.array([r.distance for r in self.read(world)])
+    def distances(
+        self,
+        world: World,
+        height_offset_m: float = 0.0,
+        roll: float = 0.0,
+        pitch: float = 0.0,
+    ) -> FloatArray:
+        """The readings' distances as an array ``(n_sensors,)``, metres (see :meth:`read`)."""
+        return np.array([r.distance for r in self.read(world, height_offset_m, roll, pitch)])
