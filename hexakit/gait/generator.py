@@ -337,6 +337,11 @@ class GaitGenerator:
         self._touchdown_twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._step_clipped = False
 
+    def _vertical_speed(self, plan: _Swing) -> float:
+        """The swing profile's top vertical speed, m/s: π·H / T_swing for the lift and
+        2·|z₁ − z₀| / T_swing for the climb (the cycloid's slope is at most 2)."""
+        return (math.pi * plan.apex + 2.0 * abs(plan.z1 - plan.z0)) / self.config.swing_time_s
+
     def _ground_in_walk(self, ground: Ground, xy: FloatArray) -> list[float]:
         """The ground's height under walking-frame points ``(k, 2)``, in the walking frame."""
         z = np.asarray(ground(xy), dtype=np.float64).reshape(-1)
@@ -640,8 +645,11 @@ class GaitGenerator:
             norm = math.hypot(sx, sy)
             if norm > cap:
                 sx, sy = sx * cap / norm, sy * cap / norm
-            z = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * l_all[i]
-            feet.append([x + sx, y + sy, z])
+            # The profile's height, approached at most at the profile's own top speed (a
+            # foot held out of reach for a while catches up smoothly, never jumps).
+            dz = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * l_all[i] - z
+            dz_max = self._vertical_speed(plan) * dt
+            feet.append([x + sx, y + sy, z + min(max(dz, -dz_max), dz_max)])
             stance.append(False)
             swing_s.append(s_new)
             if u > 0.5:

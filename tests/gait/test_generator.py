@@ -201,3 +201,22 @@ def test_reset_and_reproducibility() -> None:
     np.testing.assert_array_equal(fa, fb)
     a.reset()
     np.testing.assert_array_equal(walk(a, MotionCommand.forward(0.1), 50)[0], fa)
+
+
+def test_a_swing_foot_held_out_of_reach_catches_up_without_a_jump() -> None:
+    """Found by the property above: a swing foot held at its last reachable place (here
+    while the body turns, rolled and pitched) used to jump back onto its lift profile."""
+    gait = GaitGenerator(ROBOT)
+    plan = [
+        (MotionCommand(), 83),
+        (MotionCommand(height=-0.03125), 51),
+        (MotionCommand(wz=1.0, height=0.03125, roll=0.25, pitch=0.25), 21),
+        (MotionCommand(pitch=0.25), 21),
+    ]
+    prev = None
+    for command, ticks in plan:
+        for _ in range(ticks):
+            out = gait.step(DT, command)
+            if prev is not None:
+                assert np.linalg.norm(out.feet - prev, axis=-1).max() <= gait.max_foot_speed * DT
+            prev = out.feet
