@@ -46,7 +46,7 @@ from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
-from hexakit.kinematics.body import robot_fk, rotation_rpy
+from hexakit.kinematics.body import robot_fk, robot_points, rotation_rpy
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
 from hexakit.kinematics.odometry import fit_rigid_2d
 from hexakit.kinematics.support import stability_margin
@@ -199,17 +199,26 @@ def load(name_or_path: str | Path) -> Scenario:
 
 
 def body_band(
-    geometry: HexapodGeometry, z_m: float, roll: float, pitch: float
+    geometry: HexapodGeometry,
+    z_m: float,
+    roll: float,
+    pitch: float,
+    leg_points: FloatArray | None = None,
 ) -> tuple[float, float]:
-    """The body's z-extent (z_low, z_high), metres, world frame: its plate as a slab.
+    """The body's z-extent (z_low, z_high), metres, world frame: its plate and upper legs.
 
     The plate is the geometry's outline, ``body_thickness_m`` thick, centred on the body
-    origin at height ``z_m``, tilted by ``roll`` and ``pitch`` (rad); the band runs from its
-    lowest corner to its highest. An obstacle whose z-range misses it passes under or
-    over the body (the legs are the world's to check).
+    origin at height ``z_m``, tilted by ``roll`` and ``pitch`` (rad); with ``leg_points``
+    (the ``(6, 4, 3)`` body-frame joint points of
+    :func:`~hexakit.kinematics.body.robot_points`) the coxa, femur and knee joints count
+    too (the knees ride above the plate). The band runs from the lowest of these points
+    to the highest. An obstacle whose z-range misses it passes under or over the body;
+    the feet and shins are the footholds' business (:meth:`World.foot_blocked`).
     """
     half = 0.5 * geometry.body_thickness_m
     corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
+    if leg_points is not None:
+        corners = np.concatenate([corners, np.asarray(leg_points)[:, :3].reshape(-1, 3)])
     z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
     return float(z.min()), float(z.max())
 
@@ -342,7 +351,7 @@ class Simulation:
         """Back to the start: a new world, gait, joints, and an empty log."""
         sc, cfg = self.scenario, self.config
         self.rng = np.random.default_rng(cfg.seed)
-        self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena)
+        self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena, terrain=sc.terrain)
         self.sensors = ProximitySensors(sc.sensors.mounts(self.geometry), self.rng)
         self._sensor_info = tuple(  # what a controller knows of each sensor (body frame)
             SensorInfo(m.name, math.remainder(m.yaw, math.tau), m.beam_width, m.x, m.y, m.range_m)
@@ -368,8 +377,14 @@ class Simulation:
         self._twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._com = np.array(gait_cfg.com_body_m, dtype=np.float64)
         self._attitude = (float(rest.roll), float(rest.pitch))
-        self.robot_band = body_band(self.geometry, float(rest.z_m), *self._attitude)
+        self.robot_band = body_band(
+            self.geometry,
+            float(rest.z_m),
+            *self._attitude,
+            robot_points(self.joints.theta, self.geometry),
+        )
         """The body's current z-extent (z_low, z_high), m, world frame (:func:`body_band`)."""
+        self.world.set_robot_band(*self.robot_band)
         self.command = MotionCommand.stop()
         self.readings = self.sensors.distances(self.world)
         self.tick = 0
@@ -406,14 +421,26 @@ class Simulation:
 
     def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """The ground's height (m, world z) under world points (x, y): the one place the
-        loop asks where the ground is (the gait, the contact and the odometry use it)."""
-        return self.scenario.terrain.height_at(x, y)
+        loop asks where the ground is (the gait and the contact use it). The world's
+        ground: the terrain, raised onto obstacles low enough to stand on."""
+        return self.world.ground_height(x, y)
+
+    def _walk_to_world(self, xy: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(k, 2) walking-frame xy → world x, y (k,), m: the body's planar pose applied."""
+        x, y, yaw = self.world.pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        return x + c * xy[:, 0] - s * xy[:, 1], y + s * xy[:, 0] + c * xy[:, 1]
 
     def _walk_ground(self, xy: FloatArray) -> FloatArray:
         """The gait's view of the ground: (k, 2) walking-frame xy → (k,) world z, m."""
-        x, y, yaw = self.world.pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        return self._ground_height(x + c * xy[:, 0] - s * xy[:, 1], y + s * xy[:, 0] + c * xy[:, 1])
+        return self._ground_height(*self._walk_to_world(xy))
+
+    def _walk_footholds(self, xy: FloatArray) -> NDArray[np.bool_]:
+        """The gait's footholds: (k, 2) walking-frame xy → (k,) True where a foot may stand
+        on the ground there (not inside an obstacle: :meth:`World.foot_blocked`)."""
+        wx, wy = self._walk_to_world(xy)
+        points = np.stack([wx, wy, self._ground_height(wx, wy)], axis=-1)
+        return np.asarray(~self.world.foot_blocked(points))
 
     def step(self) -> bool:
         """One gait tick; False once the run is over (goal, duration or step cap)."""
@@ -428,7 +455,7 @@ class Simulation:
             if snapshot is not None and self.time_s >= self._next_map_s - 1e-9:
                 self.maps.append(snapshot(self.time_s))
                 self._next_map_s = self.time_s + cfg.map_snapshot_s
-        out = self.gait.step(cfg.gait_dt_s, self.command, self._walk_ground)
+        out = self.gait.step(cfg.gait_dt_s, self.command, self._walk_ground, self._walk_footholds)
         load = (  # the body's weight on the feet supporting it (as they were at the last tick)
             stance_load_torque(
                 out.joints, self._support_prev, self.geometry, self.geometry.body_mass_kg
@@ -455,9 +482,10 @@ class Simulation:
         )
         support = rest.support
         self._attitude = (float(rest.roll), float(rest.pitch))
-        self.robot_band = body_band(self.geometry, float(rest.z_m), *self._attitude)
-        # ── here the world learns the body's height band (the world engineer's part):
-        #    self.world.set_robot_band(*self.robot_band)
+        self.robot_band = body_band(
+            self.geometry, float(rest.z_m), *self._attitude, robot_points(res.theta, self.geometry)
+        )
+        self.world.set_robot_band(*self.robot_band)  # what the body can hit: its height band
         both = support & self._support_prev
         if both.sum() >= 2:
             # In the heading frame (level): the body's planar motion, whatever its tilt.

@@ -13,6 +13,7 @@ import pytest
 
 from hexakit.gait import MotionCommand
 from hexakit.iwa import Observation
+from hexakit.kinematics.body import robot_points
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.sim import SimConfig, SimLog, Simulation, body_band, fit_rigid_2d, metrics
@@ -307,8 +308,11 @@ def test_the_robot_band_is_the_tilted_body_slab() -> None:
     reach = 0.12 * math.sin(math.radians(10)) + 0.02 * math.cos(math.radians(10))
     assert (low, high) == pytest.approx((0.11 - reach, 0.11 + reach))
     sim = Simulation(parse_scenario(RAMP.format(duration=1.0), "t"), Fixed(MotionCommand()))
-    sim.run()
-    assert sim.robot_band == pytest.approx(body_band(robot, *sim.log().pose[-1, 2:5]))
+    log = sim.run()
+    legs = robot_points(log.joint_angle[-1], robot)
+    assert sim.robot_band == pytest.approx(body_band(robot, *log.pose[-1, 2:5], legs))
+    assert sim.robot_band[1] > body_band(robot, *log.pose[-1, 2:5])[1]  # the knees ride higher
+    assert sim.world.band == pytest.approx(sim.robot_band, abs=2e-3)  # the world was told
 
 
 def test_the_body_moves_as_a_3d_rigid_body_simulation_says() -> None:
