@@ -69,6 +69,13 @@ to the ground, so the feet sit where they would on the flat. A last check each t
 holds any target that a transient (or rough ground) would still take outside the reach
 at its previous, reachable place. Velocities and pose offsets are slewed toward the
 command with bounded rates, so foot targets stay continuous whatever the command does.
+
+Measured limits (PhantomX, flat ground, the whole loop; ``benchmarks/gait_limits.py``):
+the lowest body that still walks at full speed is 1.5 cm down (0.095 m: 0.092 m/s of
+0.1); 2 cm down (0.090 m) walks at a third of the speed, and below 0.089 m it cannot
+walk (the pose is clipped there and the stride to nothing). The highest step at the
+standing height is 4.6 cm at 0.1 m/s (5.0 cm at 0.05 m/s); raising the body raises it
+about one for one (body +1 cm: 5.9 cm; +3 cm: 8.0 cm at 0.05 m/s).
 """
 
 from __future__ import annotations
