@@ -130,16 +130,19 @@ def _facet(d: FloatArray, com_xy: FloatArray) -> tuple[FloatArray, FloatArray, F
 
 def _heading_points(
     feet: FloatArray, pose: FloatArray, roll: FloatArray, pitch: FloatArray, ground: Ground
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Feet in the heading frame (..., 6, 3), the ground under them (..., 6), and the
-    rotation heading ← body (..., 3, 3)."""
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Feet in the heading frame (..., 6, 3), the ground under them (..., 6) and under
+    the body centre (...), and the rotation heading ← body (..., 3, 3)."""
     R = rotation_rpy(roll, pitch, np.zeros_like(roll))
     f = np.einsum("...ij,...kj->...ki", R, feet)
     c, s = np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
-    wx = pose[..., 0:1] + c * f[..., 0] - s * f[..., 1]
-    wy = pose[..., 1:2] + s * f[..., 0] + c * f[..., 1]
+    # One question to the ground: the six feet and, last, the body centre.
+    fx = np.concatenate([f[..., 0], np.zeros_like(f[..., :1, 0])], axis=-1)
+    fy = np.concatenate([f[..., 1], np.zeros_like(f[..., :1, 1])], axis=-1)
+    wx = pose[..., 0:1] + c * fx - s * fy
+    wy = pose[..., 1:2] + s * fx + c * fy
     g = np.broadcast_to(np.asarray(ground(wx, wy), dtype=np.float64), wx.shape)
-    return f, g, R
+    return f, g[..., :6], g[..., 6], R
 
 
 def rest_on_ground(
@@ -236,7 +239,7 @@ def _rest(
 
     Without ``with_margin`` the margin is NaN (the sim computes it for the whole log)."""
     for i in range(REST_ITERATIONS + 1):
-        f, g, R = _heading_points(feet, pa, roll, pitch, ground)
+        f, g, below, R = _heading_points(feet, pa, roll, pitch, ground)
         d = np.concatenate([f[..., :2], (f[..., 2] - g)[..., None]], axis=-1)
         com_xy = (R @ com)[..., :2]
         A, B, C = _facet(d, com_xy)
@@ -256,7 +259,6 @@ def _rest(
     wx, wy = -B[..., None], A[..., None]
     f = f + np.stack([wy * f[..., 2], -wx * f[..., 2], wx * f[..., 1] - wy * f[..., 0]], axis=-1)
     com_xy = com_xy + np.stack([A * com[2], B * com[2]], axis=-1)
-    below = np.broadcast_to(np.asarray(ground(pa[..., 0], pa[..., 1]), dtype=np.float64), z.shape)
     margin = (
         np.asarray(stability_margin(f[..., :2], support, com_xy))
         if with_margin
