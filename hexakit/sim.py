@@ -54,6 +54,7 @@ from hexakit.mapping.grid import MapSnapshot
 from hexakit.simlog import BLOCK_TICKS, SimLog, metrics, save_outputs
 from hexakit.world import ProximitySensors, Scenario, World, load_scenario
 from hexakit.world.scenario import MAX_DURATION_S
+from hexakit.world.sensors import HEIGHT_BEAMS
 
 __all__ = [
     "SimConfig",
@@ -354,7 +355,17 @@ class Simulation:
         self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena, terrain=sc.terrain)
         self.sensors = ProximitySensors(sc.sensors.mounts(self.geometry), self.rng)
         self._sensor_info = tuple(  # what a controller knows of each sensor (body frame)
-            SensorInfo(m.name, math.remainder(m.yaw, math.tau), m.beam_width, m.x, m.y, m.range_m)
+            SensorInfo(
+                m.name,
+                math.remainder(m.yaw, math.tau),
+                m.beam_width,
+                m.x,
+                m.y,
+                m.range_m,
+                m.height,
+                m.tilt,
+                planar=m.name not in HEIGHT_BEAMS,
+            )
             for m in self.sensors.mounts
         )
         gait_cfg = GaitConfig(
@@ -385,8 +396,11 @@ class Simulation:
         )
         """The body's current z-extent (z_low, z_high), m, world frame (:func:`body_band`)."""
         self.world.set_robot_band(*self.robot_band)
+        self._beam_pose = (float(rest.height_m) - self.geometry.standing_height, *self._attitude)
+        """The sensors ride on the body: its height offset above the local ground (m), roll
+        and pitch (rad), as the last contact found them."""
         self.command = MotionCommand.stop()
-        self.readings = self.sensors.distances(self.world)
+        self.readings = self.sensors.distances(self.world, *self._beam_pose)
         self.tick = 0
         self.time_s = 0.0
         self.done = False
@@ -449,7 +463,7 @@ class Simulation:
         t0 = time.perf_counter()
         cfg, sc = self.config, self.scenario
         if self.tick % cfg.sensor_every == 0:
-            self.readings = self.sensors.distances(self.world)
+            self.readings = self.sensors.distances(self.world, *self._beam_pose)
             self.command = self.brain.decide(self._observe())
             snapshot = getattr(self.brain, "map_snapshot", None)
             if snapshot is not None and self.time_s >= self._next_map_s - 1e-9:
@@ -486,6 +500,7 @@ class Simulation:
             self.geometry, float(rest.z_m), *self._attitude, robot_points(res.theta, self.geometry)
         )
         self.world.set_robot_band(*self.robot_band)  # what the body can hit: its height band
+        self._beam_pose = (float(rest.height_m) - self.geometry.standing_height, *self._attitude)
         both = support & self._support_prev
         if both.sum() >= 2:
             # In the heading frame (level): the body's planar motion, whatever its tilt.

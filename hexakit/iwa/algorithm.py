@@ -366,7 +366,7 @@ class IWA(PaperIWA):
         if ahead.kind == "ground":
             front = obs.sensors[i].range_m  # rising ground: walk on
         elif not self.posture.passable(ahead):
-            front = min(front, ahead.distance_m)  # what the body would hit, to go around
+            front = min(front, ahead.distance_m)  # what the body would hit: go around
         if front == float(obs.distances[i]):
             return obs
         distances = obs.distances.copy()

@@ -15,14 +15,20 @@ and a horizontal beam that reads its full range proves the space at its height f
 From these points :func:`assess` tells what is ahead (:class:`Ahead`):
 
   clear     nothing within ``look_ahead_m``.
-  ground    the hits lie on rising ground no steeper than ``max_slope_deg`` (two or more
-            points, each higher and farther than the last): walk on; it is not an
-            obstacle, so the paper's rules must not see it.
+  ground    the hits lie on ground no steeper than ``max_slope_deg`` (two or more
+            points, each farther than the last, rising or falling by at most that slope
+            between them): walk on; it is not an obstacle, so the paper's rules must not
+            see it.
   low       every hit is below a horizontal beam that reads free, and that beam is at
             most ``max_step_m`` up: the obstacle's top is proven below it, so raise the
-            swing above it and walk over (the feet may stand on what is low enough).
+            body a little and the swing above it, and walk over (the feet may stand on
+            what is low enough).
   overhang  every hit is above a horizontal beam that reads free, and the robot crouched
-            by at most ``max_crouch_m`` fits below that beam: crouch and walk under.
+            by ``max_crouch_m`` fits below that beam: crouch and walk under. (If even
+            the standing robot fits, it is ``clear``.) On the PhantomX the knees are the
+            top and rise as the body comes down, so the crouched top is only 1 mm lower
+            (:data:`~hexakit.iwa.limits.POSTURE_LIMITS`): what it cannot pass standing
+            it goes around.
   blocked   anything else: an obstacle the body or legs would hit, at ``distance_m``;
             the paper's rules take it as the front reading, and go around.
 
@@ -106,12 +112,18 @@ class HeightParams:
         ``max_crouch_m``.
     step_margin_m : float, m
         The swing clears a proven top by this.
+    step_raise_m : float, m
+        Stepping over, the body is raised by this too (the issue's "raise the body and
+        the step height"): it lifts the body slab and the knees clear of the obstacle and
+        gives the swing room (1 cm up raises the highest step from 4.6 to 5.9 cm).
     robot_top_m : float, m
         The standing robot's top above the ground (its knees).
+    crouched_top_m : float, m
+        Its top when crouched by ``max_crouch_m``.
     max_crouch_m : float, m
         The most the body may be lowered and still walk.
     crouch_margin_m : float, m
-        The crouched top stays this far below a proven free height.
+        The (crouched) top stays this far below a proven free height.
     hold_past_m : float, m
         A posture is kept until the body centre is this far beyond where the obstacle
         was first seen.
@@ -122,7 +134,9 @@ class HeightParams:
     max_slope_deg: float = 15.0
     max_step_m: float = POSTURE_LIMITS.max_step_m
     step_margin_m: float = 0.005
+    step_raise_m: float = 0.01
     robot_top_m: float = POSTURE_LIMITS.robot_top_m
+    crouched_top_m: float = POSTURE_LIMITS.crouched_top_m
     max_crouch_m: float = POSTURE_LIMITS.max_crouch_m
     crouch_margin_m: float = 0.0
     hold_past_m: float = 0.45
@@ -204,15 +218,17 @@ def assess(beams: list[Beam], p: HeightParams | None = None) -> Ahead:
     if len(points) >= 2:
         ordered = sorted(points)
         tan_max = math.tan(math.radians(p.max_slope_deg))
-        rising = all(
-            a1 - a0 > 1e-3 and 0.0 <= (z1 - z0) / (a1 - a0) <= tan_max
+        rising = all(  # rising or undulating ground, no steeper than max_slope_deg
+            a1 - a0 > 1e-3 and abs(z1 - z0) <= tan_max * (a1 - a0)
             for (a0, z0, _), (a1, z1, _) in itertools.pairwise(ordered)
         )
         if rising and ordered[0][1] <= tan_max * max(ordered[0][0] - front_x, 0.0) + 0.01:
             return Ahead(
                 "ground", math.inf, math.nan, f"rising ground seen by {names}", z_low, z_high
             )
-    above = [h for h in free_heights if h >= z_high]
+    # A hit's height is known to about ground_tolerance_m (the body's pitch, the ground
+    # under the robot): a free beam that low above the highest hit still proves the top.
+    above = [h for h in free_heights if h >= z_high - p.ground_tolerance_m]
     if above and min(above) + p.step_margin_m <= p.max_step_m:
         top = min(above)
         cause = f"{names} hit below {top:.3f} m, which reads free"
@@ -220,8 +236,10 @@ def assess(beams: list[Beam], p: HeightParams | None = None) -> Ahead:
     below = [h for h in free_heights if h < z_low]
     if below:
         free = max(below)
-        needed = p.robot_top_m + p.crouch_margin_m - free
-        if needed <= p.max_crouch_m:
+        if free >= p.robot_top_m + p.crouch_margin_m:
+            cause = f"{names} hit above {free:.3f} m, which reads free, over the robot"
+            return Ahead("clear", math.inf, free, cause, z_low, z_high)
+        if free >= p.crouched_top_m + p.crouch_margin_m:
             cause = f"{names} hit above {free:.3f} m, which reads free"
             return Ahead("overhang", nearest, free, cause, z_low, z_high)
     return Ahead("blocked", nearest, math.nan, f"{names} hit at {nearest:.2f} m", z_low, z_high)
@@ -276,10 +294,16 @@ class Posture:
         return None
 
     def fits(self, ahead: Ahead) -> bool:
-        """True when what is seen is the obstacle this posture was taken for."""
-        return (self.kind == "step" and ahead.z_high_m <= self.bound_m) or (
-            self.kind == "crouch" and ahead.z_low_m >= self.bound_m
-        )
+        """True when what is seen is the obstacle this posture was taken for.
+
+        The hits' heights are reckoned with the commanded body height, which the body
+        reaches only after a while: a hit may be as far off as the posture's own change
+        of height (and the ground tolerance), so that much is allowed.
+        """
+        p = self.params
+        if self.kind == "step":
+            return ahead.z_high_m <= self.bound_m + p.step_raise_m + p.ground_tolerance_m
+        return self.kind == "crouch" and ahead.z_low_m >= self.bound_m - p.max_crouch_m
 
     def passable(self, ahead: Ahead) -> bool:
         """True when the robot may walk on into what is ahead in this posture (after
@@ -291,11 +315,11 @@ class Posture:
         )
 
     def height_offset_m(self) -> float:
-        """The body height to command (m above the standing height; negative crouches)."""
-        if self.kind != "crouch":
-            return 0.0
-        p = self.params
-        return -min(p.max_crouch_m, max(0.0, p.robot_top_m + p.crouch_margin_m - self.bound_m))
+        """The body height to command (m above the standing height): raised by
+        ``step_raise_m`` to step over, lowered by ``max_crouch_m`` to crouch."""
+        if self.kind == "step":
+            return self.params.step_raise_m
+        return -self.params.max_crouch_m if self.kind == "crouch" else 0.0
 
     def step_height_m(self) -> float | None:
         """The swing height to command (m), or None for the gait's configured one."""

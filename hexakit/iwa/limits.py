@@ -113,19 +113,25 @@ class PostureLimits:
     Attributes
     ----------
     max_crouch_m : float, m
-        The most the body may be lowered and still walk: 2 cm (0.090 m above the ground),
-        where it walks at about a third of its speed (1.5 cm down it keeps its speed;
-        below 0.089 m it cannot walk).
+        How far the body is lowered to crouch: 1.5 cm (0.095 m above the ground), the
+        lowest at which it keeps its speed (2 cm down it walks at a third of it; below
+        0.089 m it cannot walk).
     max_step_m : float, m
         The highest swing at the standing height: 4.6 cm at 0.1 m/s.
     robot_top_m : float, m
-        The standing robot's top above the ground: its knees, 0.138 m in the neutral
-        stance (``robot_points`` of the PhantomX).
+        The walking robot's top above the ground: its knees at the top of a swing,
+        0.166 m (0.138 m standing still, the neutral stance).
+    crouched_top_m : float, m
+        Its top walking crouched by ``max_crouch_m``: 0.1596 m. The knees rise as the body
+        comes down (the legs fold), so a 1.5 cm crouch lowers the body slab by 1.5 cm but
+        the robot's top by 6 mm only (2 cm: 1 cm). ``tests/iwa/test_heights.py`` measures both tops by
+        walking the robot (the world's band, :meth:`hexakit.sim.Simulation.robot_band`).
     """
 
-    max_crouch_m: float = 0.02
+    max_crouch_m: float = 0.015
     max_step_m: float = 0.046
-    robot_top_m: float = 0.138
+    robot_top_m: float = 0.166
+    crouched_top_m: float = 0.1596
 
 
 POSTURE_LIMITS = PostureLimits()

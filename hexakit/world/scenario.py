@@ -63,8 +63,8 @@ Optional tables (every key optional, defaults shown):
     rear = false            # add a rear-facing sensor
     extra_front = false     # add the five beams of hexakit.world.sensors.front_extras:
     front_foot_m = 0.04     #   front_foot's height, m (level)
-    front_crouch_m = 0.12   #   front_crouch's height, m (level)
-    front_high_m = 0.14     #   front_high's height, m (level)
+    front_crouch_m = 0.16   #   front_crouch's height, m (level)
+    front_high_m = 0.17     #   front_high's height, m (level)
     front_low_tilt_deg = 10.0    # front_low's tilt, positive down (0, 80]
     front_up_tilt_deg = -15.0    # front_up's tilt, negative: up [-80, 0)
 

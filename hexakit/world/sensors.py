@@ -31,11 +31,11 @@ name              height   tilt    what it tells
                                    "clear"); anything standing on the ground nearer, and
                                    rising ground (a hit at height 0.10 − d·sin 10°)
 ``front_foot``    0.04 m   0°      free: what ``front_low`` sees is lower than 4 cm, low
-                                   enough to step over (a 6 cm swing clears it)
-``front_crouch``  0.12 m   0°      free: there is room for the crouched robot (its top
-                                   0.138 − 0.03 m, plus a margin)
-``front_high``    0.14 m   0°      sees what the standing robot's top (its knees) would
-                                   hit: an overhang, as early as a wall
+                                   enough to step over (a 4.5 cm swing clears it)
+``front_crouch``  0.16 m   0°      free: there is room for the crouched robot (its top
+                                   walking 1.5 cm down, the swinging knees: 0.1596 m)
+``front_high``    0.17 m   0°      sees what the walking robot's top (its swinging knees,
+                                   0.166 m) would hit: an overhang, as early as a wall
 ``front_up``      0.10 m   15° ↑   the underside of an overhang, z = 0.10 + d·sin 15°
                                    (up to 0.36 m at 1 m): how much room there is below it
 ================  =======  ======  ========================================================
@@ -83,6 +83,9 @@ __all__ = [
     "world_rays",
 ]
 
+HEIGHT_BEAMS = ("front_low", "front_foot", "front_crouch", "front_high", "front_up")
+"""The names of the extra front beams (:func:`front_extras`): they read heights, so the
+planar consumers of the readings (a map, boundary following) leave them out."""
 FRONT_LOW_TILT = math.radians(10.0)
 """``front_low``'s tilt (rad, down): from 0.10 m it meets flat ground 0.58 m ahead, beyond
 the IWA's Dmin plus its hysteresis (0.53 m), so on flat ground it never reads nearer
@@ -91,10 +94,11 @@ FRONT_UP_TILT = math.radians(-15.0)
 """``front_up``'s tilt (rad; negative: up)."""
 FRONT_FOOT_M = 0.04
 """``front_foot``'s height (m): the highest obstacle the robot steps over is below it."""
-FRONT_CROUCH_M = 0.12
-"""``front_crouch``'s height (m): the crouched robot's top (0.108 m) plus a margin."""
-FRONT_HIGH_M = 0.14
-"""``front_high``'s height (m): the standing robot's top, its knees (0.138 m). An
+FRONT_CROUCH_M = 0.16
+"""``front_crouch``'s height (m): the crouched robot's top while walking (0.1596 m: the
+swinging knees, :data:`hexakit.iwa.limits.POSTURE_LIMITS`)."""
+FRONT_HIGH_M = 0.17
+"""``front_high``'s height (m): the walking robot's top, its swinging knees (0.166 m). An
 overhang above it clears the standing robot; one below it (and above ``front_crouch``)
 is one to crouch under."""
 MAX_TILT = math.radians(80.0)

@@ -1,7 +1,8 @@
 """Reading heights ahead (hexakit.iwa.heights) on beams traced by hand.
 
-The layout used here: beams on the body's front edge (x = 0.12 m), horizontal at 0.04,
-0.10, 0.12 and 0.22 m, and one at 0.10 m tilted down to meet flat ground 0.40 m ahead.
+The layout used here is the world's (``hexakit.world.sensors.front_extras``): beams on the
+body's front edge (x = 0.12 m), level at 0.04, 0.10, 0.16 and 0.17 m, one at 0.10 m tilted
+10° down (its range where it meets flat ground), one at 0.10 m tilted 15° up.
 Each case traces the beams against a made-up obstacle with plain geometry.
 """
 
@@ -19,7 +20,7 @@ from hexakit.iwa.heights import Beam, HeightParams, Posture, assess
 X = 0.12
 LOW_TILT = math.radians(10.0)  # front_low: meets flat ground 0.576 m out, its range
 UP_TILT = math.radians(-15.0)  # front_up
-HORIZONTAL = {"front_foot": 0.04, "front": 0.10, "front_crouch": 0.12, "front_high": 0.14}
+HORIZONTAL = {"front_foot": 0.04, "front": 0.10, "front_crouch": 0.16, "front_high": 0.17}
 RANGE = 1.0
 
 
@@ -75,7 +76,7 @@ def test_a_2cm_bar_is_stepped_over() -> None:
     posture = Posture(HeightParams())
     assert posture.update(ahead, (0.0, 0.0, 0.0)) is not None
     assert posture.step_height_m() == pytest.approx(0.04 + HeightParams().step_margin_m)
-    assert posture.height_offset_m() == 0.0
+    assert posture.height_offset_m() == HeightParams().step_raise_m  # the body goes up too
 
 
 def test_a_9cm_bar_is_gone_around() -> None:
@@ -86,26 +87,61 @@ def test_a_9cm_bar_is_gone_around() -> None:
 
 
 def test_a_table_is_crouched_under_and_the_crouch_holds_beneath_it() -> None:
-    table = (0.30, 0.125, 0.4)
+    table = (0.30, 0.163, 0.4)  # above the crouched walking top (0.156), below the standing
     ahead = assess(trace(box=table))
-    assert ahead.kind == "overhang" and ahead.bound_m == 0.12  # front_crouch reads free
+    assert ahead.kind == "overhang" and ahead.bound_m == 0.16  # front_crouch reads free
     posture = Posture(HeightParams())
     assert posture.update(ahead, (0.0, 0.0, 0.0)) == ("crouch", ahead.cause)
     down = posture.height_offset_m()
-    assert -HeightParams().max_crouch_m <= down < 0
-    assert HeightParams().robot_top_m + down < 0.125  # the crouched top passes under
+    assert down == -HeightParams().max_crouch_m
     # Crouched, the beams are lower: front_high and front_up still meet the table.
-    seen = assess(trace(box=(0.1, 0.125, 0.4), offset=down))
+    seen = assess(trace(box=(0.1, 0.163, 0.4), offset=down))
     assert posture.passable(seen)
     posture.update(seen, (0.2, 0.0, 0.0))
     assert posture.kind == "crouch"
     # Past it by hold_past_m: stand again.
-    change = posture.update(assess(trace(offset=down)), (0.2 + 0.1 + 0.12 + 0.5, 0.0, 0.0))
+    change = posture.update(assess(trace(offset=down)), (1.2, 0.0, 0.0))
     assert change is not None and change[0] == "stand"
 
 
+def test_an_overhang_below_the_crouched_top_is_gone_around() -> None:
+    """The knees rise as the body comes down: under 0.16 m nothing passes."""
+    assert assess(trace(box=(0.30, 0.15, 0.4))).kind == "blocked"
+
+
+def test_the_posture_limits_are_what_the_walking_robot_measures() -> None:
+    """POSTURE_LIMITS' tops, measured: the world's band while walking on the flat."""
+    from hexakit.gait import MotionCommand
+    from hexakit.iwa.limits import POSTURE_LIMITS
+    from hexakit.sim import Simulation
+    from hexakit.world import parse_scenario
+
+    class Walk:
+        name, state, params = "walk", "WALK", {}
+
+        def __init__(self, command: MotionCommand) -> None:
+            self.command = command
+
+        def reset(self) -> None:
+            pass
+
+        def decide(self, obs: object) -> MotionCommand:
+            return self.command
+
+    field = 'name = "flat"\nduration_s = 3.0\n[start]\nx = 0\ny = 0\n[goal]\nx = 50\ny = 50\n'
+    for drop, top in (
+        (0.0, POSTURE_LIMITS.robot_top_m),
+        (POSTURE_LIMITS.max_crouch_m, POSTURE_LIMITS.crouched_top_m),
+    ):
+        sim = Simulation(parse_scenario(field), Walk(MotionCommand(vx=0.1, height=-drop)))  # type: ignore[arg-type]
+        tops = []
+        while sim.step():
+            tops.append(sim.robot_band[1])
+        assert max(tops[150:]) == pytest.approx(top, abs=1.5e-3)
+
+
 def test_a_low_overhang_that_a_crouch_cannot_pass_is_blocked() -> None:
-    assert assess(trace(box=(0.30, 0.105, 0.4))).kind == "blocked"  # hits front_crouch
+    assert assess(trace(box=(0.30, 0.105, 0.4))).kind == "blocked"  # hits front (0.10 m)
 
 
 def test_a_ramp_is_ground_not_an_obstacle() -> None:
@@ -153,9 +189,15 @@ def test_a_low_bar_is_never_gone_around(s0: float, top: float) -> None:
     assert assess(trace(box=(s0, 0.0, top))).kind in ("clear", "low")
 
 
-@given(st.floats(0.05, 0.6), st.floats(0.125, 0.3))
-def test_an_overhang_over_the_crouched_robot_is_crouched_under_or_unseen(
+@given(st.floats(0.05, 0.6), st.floats(0.175, 0.3))
+def test_an_overhang_over_the_standing_robot_is_clear(s0: float, underside: float) -> None:
+    """Property: an overhang above the knees (the free 0.17 m beam) is not in the way."""
+    assert assess(trace(box=(s0, underside, 0.6))).kind == "clear"
+
+
+@given(st.floats(0.05, 0.6), st.floats(0.165, 0.3))
+def test_an_overhang_over_the_crouched_robot_is_crouched_under_or_clear(
     s0: float, underside: float
 ) -> None:
-    """Property: an overhang above the crouch beam is never taken for a wall."""
+    """Property: an overhang above the crouch beam (0.16 m) is never taken for a wall."""
     assert assess(trace(box=(s0, underside, 0.6))).kind in ("clear", "overhang")
