@@ -124,8 +124,9 @@ class PostureLimits:
     crouched_top_m : float, m
         Its top walking crouched by ``max_crouch_m``: 0.1596 m. The knees rise as the body
         comes down (the legs fold), so a 1.5 cm crouch lowers the body slab by 1.5 cm but
-        the robot's top by 6 mm only (2 cm: 1 cm). ``tests/iwa/test_heights.py`` measures both tops by
-        walking the robot (the world's band, :meth:`hexakit.sim.Simulation.robot_band`).
+        the robot's top by 6 mm only (2 cm: 1 cm). ``tests/iwa/test_heights.py``
+        measures both tops by walking the robot (the world's band,
+        :attr:`hexakit.sim.Simulation.robot_band`).
     """
 
     max_crouch_m: float = 0.015

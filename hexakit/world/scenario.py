@@ -118,7 +118,17 @@ from hexakit.world.sensors import (
 from hexakit.world.terrain import FlatGround, Terrain, terrain_from_table
 from hexakit.world.world import ARENA_WALL_HALF_M, Arena
 
-BUILTIN_SCENARIOS = ("front", "front-right", "front-left", "multi", "confined")
+BUILTIN_SCENARIOS = (
+    "front",
+    "front-right",
+    "front-left",
+    "multi",
+    "confined",
+    "low-bar",
+    "table",
+    "ramp",
+    "rough",
+)
 
 MAX_NAME_CHARS = 120
 """The longest scenario name."""

@@ -1,0 +1,104 @@
+"""The real-2.5D built-in scenes: reached without a collision, for the reasons they exist.
+
+Each scene is walked by the default controller (``iwa``, with B5 reading heights); the
+test asserts the goal, no collision, and what made it possible (the posture events, the
+body's height over the terrain), then the adversarial cases the scenes do not show.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from hexakit.sim import SimLog, Simulation, controller_for, load
+from hexakit.world import parse_scenario
+
+
+def walk(scene: str, controller: str | None = None, **params: object) -> SimLog:
+    sc = load(scene)
+    return Simulation(sc, controller_for(sc, controller, params or None)).run()
+
+
+def postures(log: SimLog) -> list[str]:
+    return [e["to_mode"] for e in log.events if e["cause"].startswith("B5")]
+
+
+@pytest.mark.parametrize("scene", ["low-bar", "table", "ramp", "rough"])
+def test_the_25d_scenes_are_reached_without_a_collision(scene: str) -> None:
+    log = walk(scene)
+    m = log.metrics()
+    assert m["reached_goal"] and m["collisions"] == 0, (m, log.events[-5:])
+    if scene == "table":
+        assert "CROUCH" in postures(log)  # it crouched under the table ...
+        crouched = log.command[:, 3] < 0
+        assert crouched.any()
+    if scene == "low-bar":
+        assert "STEP" in postures(log)  # ... and stepped over the bar, the body raised
+        assert (log.command[:, 3] > 0).any()
+    if scene in ("ramp", "rough"):
+        # The body keeps its height above the local ground: 0.11 m, +1 cm while stepping
+        # over what the low beam takes for an obstacle, and what levelling adds.
+        sc = load(scene)
+        x, y, z = log.pose[100:, 0], log.pose[100:, 1], log.pose[100:, 2]
+        above = z - sc.terrain.height_at(x, y)
+        assert above.min() > 0.09 and above.max() < 0.14
+
+
+def test_without_reading_heights_the_table_is_hit() -> None:
+    m = walk("table", body_height=False).metrics()
+    assert m["collisions"] > 0
+
+
+def test_the_ramp_is_climbed_to_its_plateau_the_body_pitched_with_it() -> None:
+    log = walk("ramp")
+    assert log.metrics()["reached_goal"]
+    assert log.pose[-1, 0] > 2.5  # past the ramp's top (x = 2 m), on the plateau
+    on_slope = (log.pose[:, 0] > 1.3) & (log.pose[:, 0] < 1.7)
+    pitch = np.degrees(log.pose[on_slope, 4])  # REP 103: nose up is negative pitch
+    assert 8.0 < np.abs(pitch).mean() < 11.0  # the 10° slope, within the levelling limit
+
+
+ADVERSARIAL = """
+name = "adversarial"
+duration_s = 40.0
+[start]
+x = 0.0
+y = 0.0
+[goal]
+x = 2.6
+y = 0.0
+[sensors]
+extra_front = true
+[[obstacles]]
+kind = "box"
+x = 1.2
+y = 0.0
+width = 0.2
+depth = 1.0
+"""
+
+
+@pytest.mark.parametrize(
+    "extent",
+    ["height = 0.09", "height = 0.4\nz_min = 0.15"],
+    ids=["bar under the planar sensors", "overhang too low to crouch under"],
+)
+def test_what_it_can_neither_step_over_nor_crouch_under_is_not_hit(extent: str) -> None:
+    """Adversarial: a 9 cm bar (below the planar sensors at 0.10 m) and an overhang below
+    the crouched top. The height beams see both: the robot does not walk into them."""
+    sc = parse_scenario(ADVERSARIAL + extent + "\n")
+    log = Simulation(sc, controller_for(sc)).run()
+    assert log.metrics()["collisions"] == 0
+    assert "STEP" not in postures(log) and "CROUCH" not in postures(log)
+
+
+def test_the_paper_rules_alone_walk_into_the_low_bar_they_cannot_see() -> None:
+    """Without the height beams a 9 cm bar is invisible to the paper's sensors: the robot
+    meets it with its body (the band), as a new user found before the band existed."""
+    sc = parse_scenario(
+        ADVERSARIAL.replace("extra_front = true", "extra_front = false") + "height = 0.09\n"
+    )
+    sc = dataclasses.replace(sc, duration_s=25.0)
+    assert Simulation(sc, controller_for(sc)).run().metrics()["collisions"] > 0
