@@ -43,7 +43,9 @@ def test_the_25d_scenes_are_reached_without_a_collision(scene: str) -> None:
         sc = load(scene)
         x, y, z = log.pose[100:, 0], log.pose[100:, 1], log.pose[100:, 2]
         above = z - sc.terrain.height_at(x, y)
-        assert above.min() > 0.09 and above.max() < 0.14
+        bump = 0.0 if scene == "ramp" else 0.02  # the ground right under the centre may
+        # be a bump or a hollow of the ±2 cm rough ground: the body levels to the feet's
+        assert above.min() > 0.09 - bump and above.max() < 0.14 + bump
 
 
 def test_without_reading_heights_the_table_is_hit() -> None:
