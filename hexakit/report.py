@@ -268,13 +268,22 @@ def claims(
     )
     d = paper["multi"]
     kinds = scene_behaviours(d.events)
-    log_d = d.log
-    height = bool(log_d is not None and np.any(np.abs(log_d.command[:, 3]) > 1e-3))
+    # The paper gives no rule for the body's height: iwa-paper keeps it; iwa's B5 raises
+    # the body (and the step) over (d)'s low bar. Both runs are read.
+    d_iwa = runs.get(("multi", "iwa"))
+    log_h = d_iwa.log if d_iwa is not None else None
+    height = bool(log_h is not None and np.any(np.abs(log_h.command[:, 3]) > 1e-3))
+    postures = [
+        e["to_mode"]
+        for e in (d_iwa.events if d_iwa is not None else [])
+        if e["cause"].startswith("B5")
+    ]
     out.append(
         Claim(
             "Fig. 9(d)",
             "Many obstacles: the robot combines turning, side-stepping and changes of body height.",
-            f"iwa-paper: {_story(d.events)}",
+            f"iwa-paper: {_story(d.events)}; iwa (B5, the paper has no rule for it): "
+            f"postures {' → '.join(postures) or 'none'}",
             _verdict(
                 {
                     "turns": kinds["turned"],

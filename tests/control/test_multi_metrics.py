@@ -1,9 +1,14 @@
 """The speed work (issue 12) changes no result beyond floating-point noise.
 
-``multi`` as main ran it before the rework (commit f965ea6): its metrics (``hexakit run
-multi --json``, rounded as printed) and, to full precision, the final pose and the
-extremes the metrics come from. The rebuilt joint control and kinematics must reproduce
-them to 1e-9. A change that moves them on purpose updates these numbers and says why.
+``multi`` as main ran it (``hexakit run multi --json``, rounded as printed) and, to full
+precision, the final pose and the extremes the metrics come from. The rebuilt joint
+control and kinematics reproduced main's f965ea6 numbers to 1e-9 (3e-14 at most). A change
+that moves them on purpose updates these numbers and says why:
+
+- issue 11 (real 2.5D): the body rests on its lowest feet (contact from the kinematics,
+  not the gait's flags: 63.29 → 64.38 s), and ``multi`` gained a 2 cm bar that the robot
+  steps over with its body raised (64.45 s; a foot on the bar shifts the support for a
+  moment, hence the small least margin, 0.7 mm).
 """
 
 from __future__ import annotations
@@ -17,28 +22,28 @@ METRICS_BEFORE = {
     "scenario": "multi",
     "controller": "iwa",
     "stop_reason": "goal",
-    "sim_time_s": 63.29,
+    "sim_time_s": 64.45,
     "reached_goal": True,
-    "time_to_goal_s": 63.29,
-    "path_length_m": 5.016357,
+    "time_to_goal_s": 64.45,
+    "path_length_m": 5.027486,
     "collisions": 0,
-    "min_clearance_m": 0.056275,
-    "min_stability_margin_m": 0.067426,
-    "rms_tracking_error_deg": 0.397996,
+    "min_clearance_m": 0.056087,
+    "min_stability_margin_m": 0.000702,
+    "rms_tracking_error_deg": 0.482197,
     "max_penetration_m": 0.0,
 }
 #: x, y, z [m], roll, pitch, yaw [rad] at the end, world frame.
 FINAL_POSE_BEFORE = [
-    4.250196880808767,
-    0.0076933881789141055,
-    0.10999745493665122,
-    1.0818865809177474e-05,
-    -4.624033701195178e-05,
-    -0.031037336878293166,
+    4.2511021125599,
+    0.00845902527229466,
+    0.10999506941071394,
+    1.606716248355147e-05,
+    -5.075353581833548e-05,
+    -0.03383639018684377,
 ]
-MIN_CLEARANCE_BEFORE_M = 0.056274594646768206
-MIN_MARGIN_BEFORE_M = 0.0674262212191962
-FINAL_JOINT_SUM_BEFORE_RAD = -8.903138252030065
+MIN_CLEARANCE_BEFORE_M = 0.05608693952270766
+MIN_MARGIN_BEFORE_M = 0.000702379608757062
+FINAL_JOINT_SUM_BEFORE_RAD = -9.397752764983913
 
 
 def test_multi_as_before_the_rework() -> None:

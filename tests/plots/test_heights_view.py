@@ -98,7 +98,7 @@ def test_beams_are_drawn_at_their_height_and_tilt_to_where_they_read() -> None:
     names = [m.name for m in mounts]
     low, high, up = (segs[names.index(n)] for n in ("front_low", "front_high", "front_up"))
     assert low[0, 2] == pytest.approx(0.10) and low[1, 2] == pytest.approx(0.0, abs=1e-9)
-    assert high[:, 2] == pytest.approx([0.14, 0.14])
+    assert high[:, 2] == pytest.approx([0.17, 0.17])
     assert up[1, 2] == pytest.approx(0.10 + math.sin(math.radians(15)))
     flat = sensor_rays(mounts, pose, readings)  # seen from above: the ground distance
     reach = np.hypot(*(flat[:, 1] - flat[:, 0]).T)

@@ -67,7 +67,8 @@ def test_the_documented_example_loads() -> None:
 @pytest.mark.parametrize("name", BUILTIN_SCENARIOS)
 def test_builtins_load_with_the_same_format(name: str) -> None:
     sc = load_scenario(name)
-    assert sc.source == f"builtin:{name}" and sc.obstacles
+    assert sc.source == f"builtin:{name}"
+    assert sc.obstacles or sc.terrain.kind != "flat"  # something to walk round, over or up
     assert parse_scenario(sc.text, "copy") == parse_scenario(sc.text, "copy")
 
 

@@ -112,7 +112,7 @@ def test_the_extra_front_beams_and_their_ranges() -> None:
     assert low.tilt == pytest.approx(math.radians(10)) and up.tilt == pytest.approx(
         -math.radians(15)
     )
-    assert [(m.height, m.tilt) for m in (foot, crouch, high)] == [(0.04, 0), (0.12, 0), (0.14, 0)]
+    assert [(m.height, m.tilt) for m in (foot, crouch, high)] == [(0.04, 0), (0.16, 0), (0.17, 0)]
     # front_low looks exactly as far as flat ground: beyond the IWA's Dmin + hysteresis
     assert low.range_m == pytest.approx(0.10 / math.sin(math.radians(10)))
     assert low.range_m > 0.45 + 0.08
@@ -151,15 +151,15 @@ def test_an_obstacle_below_every_level_beam_is_seen_by_front_low() -> None:
 
 
 def test_an_overhang_is_seen_by_front_high_and_front_up_reads_its_underside() -> None:
-    # The built-in table's top, 0.125–0.15 m, from x = 0.2 on (the robot partly under it)
-    table = Box(0.7, 0.0, 1.0, 2.0, 0.0, 0.15, 0.125)
+    # A table top, 0.163–0.4 m (the built-in's), from x = 0.2 on (the robot partly under it)
+    table = Box(0.7, 0.0, 1.0, 2.0, 0.0, 0.4, 0.163)
     readings = ProximitySensors(_extra()).read(World(ROBOT, (table,)))
     front, low, foot, crouch, high, up = (readings[i] for i in (0, 7, 8, 9, 10, 11))
     assert front.obstacle == foot.obstacle == crouch.obstacle == NOTHING  # room below
     assert low.obstacle == GROUND
     assert high.obstacle == 0 and high.distance == pytest.approx(0.2 - 0.12)
-    assert up.obstacle == 0 and up.z == pytest.approx(0.125)  # the underside: the room below
-    assert up.distance == pytest.approx(0.025 / math.sin(math.radians(15)))
+    assert up.obstacle == 0 and up.z == pytest.approx(0.163)  # the underside: the room below
+    assert up.distance == pytest.approx((0.163 - 0.10) / math.sin(math.radians(15)))
 
 
 def test_a_ramp_ahead_is_read_by_the_level_beams_too() -> None:
