@@ -51,6 +51,7 @@ from hexakit.plots.flowchart import iwa_flowcharts, tuning_loop
 from hexakit.plots.mapping import map_snapshots
 from hexakit.sim import SimLog, Simulation, controller_for, metrics
 from hexakit.world import Scenario, load_scenario, parse_scenario, robot_radius
+from hexakit.world.sensors import HEIGHT_BEAMS
 
 SCENES = ("front", "front-right", "front-left", "multi")
 MOTIONS = {
@@ -426,11 +427,12 @@ def sensors(log: SimLog, params: IWAParams | None = None) -> Figure:
         source = "from the log" if logged else "IWAParams() defaults"
     fig = Figure(figsize=(11, 5), layout="constrained")
     ax, band = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [5, 1]})
-    for k, name in enumerate(log.sensor_names.tolist()):
+    planar = [(k, n) for k, n in enumerate(log.sensor_names.tolist()) if n not in HEIGHT_BEAMS]
+    for n, (k, name) in enumerate(planar):  # the planar sensors: the paper's Fig. 9 readings
         ax.plot(
             log.t,
             log.readings[:, k],
-            color=f"C{k % 10}",
+            color=f"C{n % 10}",
             lw=1.4 if name == "front" else 0.9,
             label=name,
         )

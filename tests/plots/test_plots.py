@@ -82,7 +82,7 @@ def test_fig8_draws_18_leg_segments_per_scene() -> None:
     for ax in fig.axes:
         segs = [ln for ln in ax.get_lines() if ln.get_gid() == "leg segment"]
         rays = [ln for ln in ax.get_lines() if ln.get_gid() == "sensor ray"]
-        assert len(segs) == 18 and len(rays) == 7
+        assert len(segs) == 18 and len(rays) in (7, 12)  # the planar seven, + height beams
 
 
 def test_extra_figures_and_identical_pixels(tmp_path: Path) -> None:
@@ -110,7 +110,7 @@ def test_board_callbacks_start_pause_and_reset_headless(tmp_path: Path) -> None:
     assert board.sim.time_s == 0.0 and board.scenario.name == "multi"
     board.fig.savefig(tmp_path / "board.png")
     assert (tmp_path / "board.png").stat().st_size > 10_000
-    assert len(board.ax_bars.patches) == 7
+    assert len(board.ax_bars.patches) == len(board.sim.sensors.names) == 12  # with heights
 
 
 def test_animation_frames(tmp_path: Path) -> None:
