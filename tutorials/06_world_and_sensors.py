@@ -32,7 +32,9 @@ import numpy as np
 from hexakit.gait import MotionCommand
 from hexakit.geometry import phantomx
 from hexakit.iwa import Observation
-from hexakit.sim import Simulation, fit_rigid_2d, metrics
+from hexakit.kinematics.body import neutral_feet
+from hexakit.kinematics.contact import rest_on_ground
+from hexakit.sim import Simulation, controller_for, fit_rigid_2d, load, metrics
 from hexakit.world import Box, Circle, ProximitySensors, World, paper_layout, parse_scenario
 
 # Every file this tutorial writes goes under OUT: $HEXAKIT_TUTORIAL_OUT, or a new
@@ -145,10 +147,44 @@ axes[1].legend()
 fig.savefig(OUT / "06_wall.png", dpi=80)
 
 # %% [markdown]
-# The spikes in the odometry at every half cycle are the tripods changing over: the feet
-# that just landed still carry a little of their swing motion (the joints lag their
-# targets by a fraction of a degree), and for one tick the fit sees them slide. After the
-# wall is reached the feet keep walking and slipping, and the body stays put.
+# The dips in the odometry at every half cycle are the tripods changing over: for a tick
+# or two only the feet that support the body at both ends of the tick are fitted, and
+# the landing ones are still settling. After the wall is reached the feet keep walking
+# and slipping, and the body stays put.
+
+# %% [markdown]
+# ## Contact, heights and terrain
+# The body rests on its lowest feet: each tick, `rest_on_ground` finds the face of the
+# feet's lower convex hull (each foot over the ground under it) that the vertical through
+# the centre of mass meets. The feet on it support the body and give its height, roll
+# and pitch. In the neutral stance on flat ground, mid-stance, that is a tripod.
+#
+# Obstacles have a z-range (`z_min` to `height`), the ground a height (`[terrain]`), and
+# the body a height band: pymunk blocks the body only with obstacles inside its band.
+# On the built-in `ramp` the body pitches with the 10° slope and keeps its height over
+# the local ground; on `table` the extended IWA crouches (its rule B5) and walks under a
+# table that the standing robot's knees would hit.
+
+# %%
+stance = neutral_feet(robot).copy()
+stance[[1, 3, 5], 2] += 0.02  # one tripod lifted 2 cm: the other carries the body
+rest = rest_on_ground(stance, (0.0, 0.0, 0.0), lambda x, y: np.zeros(np.shape(x)))
+print("supporting feet:", rest.support.astype(int), " body height:", round(float(rest.height_m), 3))
+
+ramp_sc = load("ramp")
+ramp_log = Simulation(ramp_sc, controller_for(ramp_sc)).run()
+on_slope = (ramp_log.pose[:, 0] > 1.3) & (ramp_log.pose[:, 0] < 1.7)
+pitch_deg = float(np.degrees(np.abs(ramp_log.pose[on_slope, 4])).mean())
+above = ramp_log.pose[:, 2] - ramp_sc.terrain.height_at(ramp_log.pose[:, 0], ramp_log.pose[:, 1])
+print(
+    f"ramp: reached {ramp_log.metrics()['reached_goal']}, pitch on the slope {pitch_deg:.1f}°, "
+    f"body {above[100:].min():.3f}–{above[100:].max():.3f} m over the ground"
+)
+
+table_sc = load("table")
+table_log = Simulation(table_sc, controller_for(table_sc)).run()
+postures = [e["to_mode"] for e in table_log.events if e["cause"].startswith("B5")]
+print("table:", table_log.metrics()["collisions"], "collisions, postures", postures)
 
 # %% [markdown]
 # ## Checkpoints
@@ -159,4 +195,7 @@ assert readings[5].distance == 1.0  # L2 does not see the 5 cm box
 assert np.allclose(fit_rigid_2d(feet, feet_after), (dx, dy, dth), atol=1e-12)
 assert m["collisions"] == 1 and abs(log.pose[-1, 0] - (0.95 - world.radius)) < 3e-3
 assert log.twist[-100:, 0].mean() > 0.1  # the feet still walk while the body is held at the wall
+assert rest.support.tolist() == [True, False, True, False, True, False]  # the lower tripod
+assert ramp_log.metrics()["reached_goal"] and 8.0 < pitch_deg < 11.0
+assert "CROUCH" in postures and table_log.metrics()["collisions"] == 0
 print("tutorial 06: all checkpoints passed")
