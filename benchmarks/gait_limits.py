@@ -10,6 +10,7 @@ and report the body height, the highest swing foot and the speed reached::
 from __future__ import annotations
 
 from hexakit.gait import MotionCommand
+from hexakit.iwa.interface import FixedCommand
 from hexakit.sim import Simulation
 from hexakit.world import parse_scenario
 
@@ -25,23 +26,9 @@ y = 50.0
 """
 
 
-class Fixed:
-    name = "fixed"
-    state = "FIXED"
-
-    def __init__(self, command: MotionCommand) -> None:
-        self.command = command
-
-    def reset(self) -> None:
-        pass
-
-    def decide(self, obs: object) -> MotionCommand:
-        return self.command
-
-
 def measure(command: MotionCommand) -> tuple[float, float, float]:
     """(body height [m], highest foot above the ground [m], speed [m/s]) after 2 s."""
-    log = Simulation(parse_scenario(EMPTY, "limits"), Fixed(command)).run()  # type: ignore[arg-type]
+    log = Simulation(parse_scenario(EMPTY, "limits"), FixedCommand(command)).run()
     late = log.t >= 2.0
     t, x = log.t[late], log.pose[late, 0]
     return (

@@ -30,6 +30,7 @@ import numpy as np
 import hexakit
 from hexakit.gait import MotionCommand
 from hexakit.geometry import HexapodGeometry
+from hexakit.iwa.interface import FixedCommand
 from hexakit.sim import SimLog, Simulation
 from hexakit.world import parse_scenario
 
@@ -60,25 +61,9 @@ MOTIONS = {
 }
 
 
-class Fixed:
-    """A controller that always sends the same command."""
-
-    name = "fixed"
-    state = "FIXED"
-
-    def __init__(self, command: MotionCommand) -> None:
-        self.command = command
-
-    def reset(self) -> None:
-        pass
-
-    def decide(self, obs: object) -> MotionCommand:
-        return self.command
-
-
 def hexakit_run(command: MotionCommand, duration_s: float) -> SimLog:
     sc = parse_scenario(EMPTY.format(duration=duration_s), "reference")
-    return Simulation(sc, Fixed(command)).run()  # type: ignore[arg-type]
+    return Simulation(sc, FixedCommand(command)).run()
 
 
 def _quat_rz(yaw: float) -> str:

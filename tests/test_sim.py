@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from hexakit.gait import MotionCommand
-from hexakit.iwa import Observation
+from hexakit.iwa.interface import FixedCommand
 from hexakit.kinematics.body import robot_points
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M
 from hexakit.kinematics.odometry import plane_height_roll_pitch
@@ -44,30 +44,9 @@ height = 0.3
 )
 
 
-class Fixed:
-    """A test controller: always the same command."""
-
-    name = "fixed"
-
-    def __init__(self, command: MotionCommand) -> None:
-        self.command = command
-        self.seen: list[Observation] = []
-
-    def reset(self) -> None:
-        self.seen.clear()
-
-    def decide(self, obs: Observation) -> MotionCommand:
-        self.seen.append(obs)
-        return self.command
-
-    @property
-    def state(self) -> str:
-        return "FIXED"
-
-
 def run(command: MotionCommand, duration: float = 6.0, text: str = EMPTY) -> SimLog:
     sc = parse_scenario(text.format(duration=duration), "test")
-    return Simulation(sc, Fixed(command)).run()
+    return Simulation(sc, FixedCommand(record=True, command=command)).run()
 
 
 def test_forward_speed_follows_the_supporting_feet() -> None:
@@ -125,7 +104,7 @@ def test_the_same_scenario_and_seed_give_identical_logs() -> None:
 
 def test_the_controller_sees_the_readings_at_the_sensor_rate() -> None:
     sc = parse_scenario(WALL.format(duration=1.0), "t")
-    ctrl = Fixed(MotionCommand.forward(0.1))
+    ctrl = FixedCommand(record=True, command=MotionCommand.forward(0.1))
     Simulation(sc, ctrl, SimConfig(sensor_dt_s=0.05)).run()
     assert len(ctrl.seen) == 20
     assert ctrl.seen[0].reading("front") == pytest.approx(0.95 - 0.12)
@@ -307,7 +286,10 @@ def test_the_robot_band_is_the_tilted_body_slab() -> None:
     low, high = body_band(robot, 0.11, 0.0, -math.radians(10))  # nose up on a ramp
     reach = 0.12 * math.sin(math.radians(10)) + 0.02 * math.cos(math.radians(10))
     assert (low, high) == pytest.approx((0.11 - reach, 0.11 + reach))
-    sim = Simulation(parse_scenario(RAMP.format(duration=1.0), "t"), Fixed(MotionCommand()))
+    sim = Simulation(
+        parse_scenario(RAMP.format(duration=1.0), "t"),
+        FixedCommand(record=True, command=MotionCommand()),
+    )
     log = sim.run()
     legs = robot_points(log.joint_angle[-1], robot)
     assert sim.robot_band == pytest.approx(body_band(robot, *log.pose[-1, 2:5], legs))

@@ -18,7 +18,7 @@ from hexakit.iwa.algorithm import IWA, IWAParams
 from hexakit.iwa.bug2 import Bug2, Bug2Params
 from hexakit.iwa.dwa import DWA, DWAParams
 from hexakit.iwa.goal import FixedCommand, GoToGoal, goal_distance, heading_error
-from hexakit.iwa.interface import (
+from hexakit.iwa.interface import FixedCommand
     PAPER_SENSORS,
     Controller,
     ModeEvent,

@@ -112,28 +112,17 @@ def test_an_overhang_below_the_crouched_top_is_gone_around() -> None:
 def test_the_posture_limits_are_what_the_walking_robot_measures() -> None:
     """POSTURE_LIMITS' tops, measured: the world's band while walking on the flat."""
     from hexakit.gait import MotionCommand
+    from hexakit.iwa.interface import FixedCommand
     from hexakit.iwa.limits import POSTURE_LIMITS
     from hexakit.sim import Simulation
     from hexakit.world import parse_scenario
-
-    class Walk:
-        name, state, params = "walk", "WALK", {}
-
-        def __init__(self, command: MotionCommand) -> None:
-            self.command = command
-
-        def reset(self) -> None:
-            pass
-
-        def decide(self, obs: object) -> MotionCommand:
-            return self.command
 
     field = 'name = "flat"\nduration_s = 3.0\n[start]\nx = 0\ny = 0\n[goal]\nx = 50\ny = 50\n'
     for drop, top in (
         (0.0, POSTURE_LIMITS.robot_top_m),
         (POSTURE_LIMITS.max_crouch_m, POSTURE_LIMITS.crouched_top_m),
     ):
-        sim = Simulation(parse_scenario(field), Walk(MotionCommand(vx=0.1, height=-drop)))  # type: ignore[arg-type]
+        sim = Simulation(parse_scenario(field), FixedCommand(MotionCommand(vx=0.1, height=-drop)))
         tops = []
         while sim.step():
             tops.append(sim.robot_band[1])
