@@ -18,9 +18,10 @@ from hexakit.iwa.algorithm import IWA, IWAParams
 from hexakit.iwa.bug2 import Bug2, Bug2Params
 from hexakit.iwa.dwa import DWA, DWAParams
 from hexakit.iwa.goal import FixedCommand, GoToGoal, goal_distance, heading_error
-from hexakit.iwa.interface import FixedCommand
+from hexakit.iwa.interface import (
     PAPER_SENSORS,
     Controller,
+    FixedCommand,
     ModeEvent,
     Observation,
     SensorInfo,
@@ -46,6 +47,7 @@ __all__ = [
     "IWAParams",
     "Mode",
     "ModeEvent",
+    "FixedCommand",
     "Observation",
     "PaperIWA",
     "SensorInfo",
