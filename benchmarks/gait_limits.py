@@ -10,7 +10,7 @@ and report the body height, the highest swing foot and the speed reached::
 from __future__ import annotations
 
 from hexakit.gait import MotionCommand
-from hexakit.iwa.interface import FixedCommand
+from hexakit.iwa import FixedCommand
 from hexakit.sim import Simulation
 from hexakit.world import parse_scenario
 

@@ -30,7 +30,7 @@ import numpy as np
 import hexakit
 from hexakit.gait import MotionCommand
 from hexakit.geometry import HexapodGeometry
-from hexakit.iwa.interface import FixedCommand
+from hexakit.iwa import FixedCommand
 from hexakit.sim import SimLog, Simulation
 from hexakit.world import parse_scenario
 

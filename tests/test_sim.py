@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from hexakit.gait import MotionCommand
-from hexakit.iwa.interface import FixedCommand
+from hexakit.iwa import FixedCommand
 from hexakit.kinematics.body import robot_points
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M
 from hexakit.kinematics.odometry import plane_height_roll_pitch

@@ -21,7 +21,6 @@ from hexakit.iwa.goal import FixedCommand, GoToGoal, goal_distance, heading_erro
 from hexakit.iwa.interface import (
     PAPER_SENSORS,
     Controller,
-    FixedCommand,
     ModeEvent,
     Observation,
     SensorInfo,
@@ -47,7 +46,6 @@ __all__ = [
     "IWAParams",
     "Mode",
     "ModeEvent",
-    "FixedCommand",
     "Observation",
     "PaperIWA",
     "SensorInfo",

@@ -102,10 +102,15 @@ class GoToGoal:
 
 @dataclass
 class FixedCommand:
-    """A controller that always sends one command (for demonstrations and figures)."""
+    """A controller that always sends one command: for demonstrations and figures, and for
+    measuring the gait and the body (a walk at a set speed, a crouch, a step height)
+    without any decision in the way. Its parameters are the command (a log records it);
+    with ``record=True`` it keeps every observation it is given in :attr:`seen`."""
 
     command: MotionCommand
     name: str = "fixed"
+    record: bool = False
+    seen: list[Observation] = dataclasses.field(default_factory=list, repr=False, compare=False)
 
     @property
     def params(self) -> MotionCommand:
@@ -113,11 +118,15 @@ class FixedCommand:
         return self.command
 
     def reset(self) -> None:
-        pass
+        """Forget the observations seen."""
+        self.seen.clear()
 
     @property
     def state(self) -> str:
         return "FIXED"
 
     def decide(self, obs: Observation) -> MotionCommand:
+        """The command, whatever ``obs`` says."""
+        if self.record:
+            self.seen.append(obs)
         return self.command

@@ -195,35 +195,3 @@ class Controller(Protocol):
     def state(self) -> str:
         """The controller's current state, for the log (e.g. ``"FORWARD"``)."""
         ...
-
-
-class FixedCommand:
-    """A controller that always sends one command: for measuring the gait and the body
-    (a walk at a set speed, a crouch, a step height) without any decision in the way.
-
-    Its parameters are the command itself (a frozen dataclass, so a log records it).
-    With ``record=True`` it keeps every observation it is given in :attr:`seen`.
-    """
-
-    name = "fixed"
-    state = "FIXED"
-
-    def __init__(self, command: MotionCommand, record: bool = False) -> None:
-        self.command = command
-        self.record = record
-        self.seen: list[Observation] = []
-
-    @property
-    def params(self) -> MotionCommand:
-        """The command it sends."""
-        return self.command
-
-    def reset(self) -> None:
-        """Forget the observations seen."""
-        self.seen.clear()
-
-    def decide(self, obs: Observation) -> MotionCommand:
-        """The command, whatever ``obs`` says."""
-        if self.record:
-            self.seen.append(obs)
-        return self.command

@@ -112,7 +112,7 @@ def test_an_overhang_below_the_crouched_top_is_gone_around() -> None:
 def test_the_posture_limits_are_what_the_walking_robot_measures() -> None:
     """POSTURE_LIMITS' tops, measured: the world's band while walking on the flat."""
     from hexakit.gait import MotionCommand
-    from hexakit.iwa.interface import FixedCommand
+    from hexakit.iwa import FixedCommand
     from hexakit.iwa.limits import POSTURE_LIMITS
     from hexakit.sim import Simulation
     from hexakit.world import parse_scenario
