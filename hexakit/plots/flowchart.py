@@ -319,12 +319,25 @@ def iwa_flowcharts() -> dict[str, Figure]:
     from hexakit.iwa.algorithm import IWA
     from hexakit.iwa.paper import PaperIWA
 
-    return {
+    charts = {
         f"fig5-flowchart-{cls.name}": flowchart(
             cls.TRANSITIONS, f"Fig. 5 — {cls.name}: modes and the rules between them"
         )
         for cls in (PaperIWA, IWA)
     }
+    # B5's postures change beside the modes (any mode may step or crouch): their table,
+    # listed under the chart, as the code holds it (IWA.POSTURES).
+    lines = [f"{a} → {b}  ({rule})" for a, b, rule, _ in IWA.POSTURES]
+    charts[f"fig5-flowchart-{IWA.name}"].text(
+        0.785,
+        0.02,
+        "B5 body height, beside every mode:\n" + "\n".join(lines),
+        fontsize=7,
+        va="bottom",
+        ha="left",
+        family="monospace",
+    )
+    return charts
 
 
 # --------------------------------------------------------------- Fig. 4

@@ -115,4 +115,6 @@ def test_the_scenes_events_are_rows_of_the_table(scene: str, controller: str) ->
     log, _ = run(scene, controller)  # shared with test_scenes (on one worker: run once)
     assert log.events
     table = rows((PaperIWA if controller == "iwa-paper" else IWA).TRANSITIONS)
+    if controller == "iwa":  # B5's postures, beside the modes
+        table |= {(a, b, rule) for a, b, rule, _ in IWA.POSTURES}
     assert {(e["from_mode"], e["to_mode"], rule_of(e["cause"])) for e in log.events} <= table
