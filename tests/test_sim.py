@@ -89,9 +89,12 @@ def test_walking_into_a_wall_at_top_speed() -> None:
     radius = 0.266
     assert log.pose[-1, 0] == pytest.approx(0.95 - radius, abs=3e-3)
     assert (log.pose[:, 0] < 0.95).all()  # no tunnelling
-    assert len(log.collisions) == 1 and log.collisions[0, 3] == 0
+    # Pressed against the wall the body touches it again and again: the feet cannot step
+    # into the wall (their footholds are refused, the steps shortened to nothing), so the
+    # push comes and goes. Every contact is with the wall, and none goes deeper than 2 mm.
+    assert len(log.collisions) >= 1 and (log.collisions[:, 3] == 0).all()
     m = metrics(log)
-    assert m["collisions"] == 1 and m["min_clearance_m"] < 0.0 and log.max_penetration_m < 2e-3
+    assert m["collisions"] >= 1 and m["min_clearance_m"] < 0.0 and log.max_penetration_m < 2e-3
 
 
 def test_the_same_scenario_and_seed_give_identical_logs() -> None:

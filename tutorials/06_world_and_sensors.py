@@ -193,7 +193,9 @@ print("table:", table_log.metrics()["collisions"], "collisions, postures", postu
 assert readings[0].distance < 1.0 and readings[2].distance < 1.0  # front and R2 see obstacles
 assert readings[5].distance == 1.0  # L2 does not see the 5 cm box
 assert np.allclose(fit_rigid_2d(feet, feet_after), (dx, dy, dth), atol=1e-12)
-assert m["collisions"] == 1 and abs(log.pose[-1, 0] - (0.95 - world.radius)) < 3e-3
+# At the wall the feet cannot step on (their footholds in the wall are refused), so the
+# push comes and goes and the body touches the wall a few times: every touch is the wall.
+assert m["collisions"] >= 1 and abs(log.pose[-1, 0] - (0.95 - world.radius)) < 3e-3
 assert log.twist[-100:, 0].mean() > 0.1  # the feet still walk while the body is held at the wall
 assert rest.support.tolist() == [True, False, True, False, True, False]  # the lower tripod
 assert ramp_log.metrics()["reached_goal"] and 8.0 < pitch_deg < 11.0

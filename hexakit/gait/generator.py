@@ -111,6 +111,11 @@ MAX_TOUCHDOWN_DEPTH = 1.5
 """How far below its planned landing height a foot goes looking for the ground, in step
 heights (4.5 cm for the default 3 cm step): deeper holes are stepped over, not into."""
 STEP_SHORTENING = (0.75, 0.5, 0.25, 0.0)
+FOOTHOLD_SHORT_M = 0.01
+"""How far short of its target a touch-down is checked too (m): an early touch-down
+(within the contact tolerance, where the swing moves slowest) lands a few mm short."""
+FOOTHOLD_SAMPLES = 3
+"""Points checked along that last stretch of each candidate step."""
 """The fractions of a step tried, in order, when its touch-down point is not a foothold."""
 
 
@@ -266,7 +271,7 @@ class _Swing:
     z0: float  # lift-off height
     z1: float  # planned landing height: the ground under the touch-down point
     apex: float  # H of the lift profile: the apex is the step height above max(z0, z1)
-    lx: float  # lift-off point
+    lx: float  # lift-off point (moved with the ground each tick: where the foot stood)
     ly: float
     k: float  # fraction of the step kept (1, or less when the foothold is blocked)
     floor: float  # the lowest the foot goes looking for the ground
@@ -646,6 +651,11 @@ class GaitGenerator:
             u, s_new = float(u_all[i]), s_all[i]
             s_prev = 0.0 if i in lifting else self._swing_s[i]
             frac = (s_new - s_prev) / (1.0 - s_prev) if s_prev < 1.0 else 1.0
+            # The lift-off point is a point of the ground: it moves in the walking frame as
+            # a stance foot does, so a shortened step (k < 1) ends between it and the
+            # nominal touch-down, and k = 0 puts the foot back where it stood.
+            lx, ly = plan.lx - dx, plan.ly - dy
+            plan.lx, plan.ly = cos_th * lx + sin_th * ly, cos_th * ly - sin_th * lx
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -767,24 +777,34 @@ class GaitGenerator:
     def _shorten_steps(self, legs: list[int], foothold_ok: Foothold, t_left: list[float]) -> None:
         """Shorten the steps of ``legs`` whose touch-down point is not a foothold."""
         fractions = (1.0, *STEP_SHORTENING)
+        # A foot may touch down a little short of its target (early, within the contact
+        # tolerance, where the swing moves slowest): each candidate is checked at the
+        # target and at points up to FOOTHOLD_SHORT_M back along the step.
+        backs = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES)
         pts = []
         for i, t in zip(legs, t_left, strict=True):
             plan = self._plans[i]
             assert plan is not None
             tx, ty, _ = self._touchdown[i]
+            dx, dy = tx - plan.lx, ty - plan.ly
+            length = math.hypot(dx, dy)
+            ux, uy = (dx / length, dy / length) if length > 1e-9 else (0.0, 0.0)
             steps = [
-                (plan.lx + k * (tx - plan.lx), plan.ly + k * (ty - plan.ly)) for k in fractions
+                (plan.lx + k * dx - b * ux, plan.ly + k * dy - b * uy)
+                for k in fractions
+                for b in backs
             ]
             pts.append(self._seen_now(steps, t))
         ok = np.asarray(foothold_ok(np.concatenate(pts)), dtype=bool).reshape(-1)
-        if ok.shape != (len(legs) * len(fractions),):
+        m = len(fractions) * len(backs)
+        if ok.shape != (len(legs) * m,):
             raise GaitError(
                 "GaitGenerator: foothold_ok(xy) must give one True/False per point, "
-                f"got shape {ok.shape} for {len(legs) * len(fractions)} points"
+                f"got shape {ok.shape} for {len(legs) * m} points"
             )
         n = len(fractions)
         for j, i in enumerate(legs):
-            row = ok[j * n : (j + 1) * n]
+            row = ok[j * m : (j + 1) * m].reshape(n, len(backs)).all(axis=1)
             plan = self._plans[i]
             assert plan is not None
             plan.k = fractions[int(np.argmax(row))] if row.any() else 0.0

@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from hexakit.errors import InputError
@@ -159,6 +159,11 @@ def test_a_blocked_foothold_shortens_the_step() -> None:
 
 
 @settings(max_examples=25, deadline=None)
+# Found by hypothesis: a foot whose every candidate foothold was blocked (k = 0) used to
+# land where its lift-off point had been in the walking frame, 3 cm on in the world, in
+# the disk; and one landing a few mm short of a checked point.
+@example([(0.30078125, 0.125)], 0.03125, 0.0, 1.0, 0.0625, 0.0)
+@example([(0.421875, -0.125)], 0.03125, 0.0, 1.0, 0.07421875, 0.0)
 @given(
     st.lists(st.tuples(st.floats(0.3, 0.8), st.floats(-0.3, 0.3)), max_size=4),
     st.floats(0.01, 0.04),
