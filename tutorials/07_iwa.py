@@ -238,6 +238,8 @@ variants = {
     "iwa, no B4": ("iwa", {"loop_detection": False}),
 }
 seeds = [1008] if QUICK else list(range(1000, 1010))
+if QUICK:  # the test suite's short version: the paper's rules against all of them
+    variants = {k: variants[k] for k in ("iwa-paper", "iwa")}
 table = {}
 print(f"{'variant':<16} reached  collisions  mean time   ({len(seeds)} fields)")
 for label, (name, switches) in variants.items():
