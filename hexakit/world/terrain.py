@@ -34,7 +34,7 @@ Four kinds, each a small frozen dataclass:
 
 :func:`terrain_from_table` reads the table (the scenario loader calls it) and refuses a
 bad value in one line naming the key and what is allowed. :func:`slope_at` gives the
-ground's gradient, which the sensors and the plots use.
+ground's gradient, to read a terrain's steepness (the tests check the kinds with it).
 """
 
 from __future__ import annotations
