@@ -7,7 +7,12 @@
 - :mod:`~hexakit.control.genetic` -- the genetic algorithm the tuner offers beside scipy's.
 """
 
-from hexakit.control.joints import AdvanceResult, JointBank, integral_absolute_error
+from hexakit.control.joints import (
+    AdvanceResult,
+    JointBank,
+    advance_together,
+    integral_absolute_error,
+)
 from hexakit.control.pid import PID, PIDGains
 from hexakit.control.servo import ServoModel, stance_load_torque
 
@@ -17,6 +22,7 @@ __all__ = [
     "JointBank",
     "PIDGains",
     "ServoModel",
+    "advance_together",
     "integral_absolute_error",
     "stance_load_torque",
 ]

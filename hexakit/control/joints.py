@@ -17,27 +17,29 @@ with them, and takes a shortcut only where it is exact:
   previous θ). hexakit builds A and B by running the reference step itself on unit
   vectors (:meth:`JointBank._linear_maps`), so the maps *are* the reference, without
   its limits.
-* The map also predicts every period's torque and speed. The first period in which any
-  joint would touch a limit is run by the reference step, for all joints at once (and
-  so are the periods right after it that the prediction marks too); from the state
-  reached, the map predicts again. In the ``multi`` scene about 44% of the gait ticks
-  have a femur saturating, for one to three periods at the start of the tick; in a
-  batch of many robots some joint touches a limit in most periods, and the bank runs
-  the reference for nearly every period, all robots at once. (Running the reference
-  on the touching joints alone was measured, and was slower for one robot and barely
-  faster for 256: numpy's cost here is per call, not per element.)
+* The map also predicts every period's torque and speed, and the decision is made robot
+  by robot (a robot is the last two axes, ``(6, 3)``): a robot none of whose joints
+  touches a limit takes the map's state; for any other robot the first period in which
+  one of its joints would touch a limit is run by the reference step, for its 18 joints
+  (and so are the periods right after it that the prediction marks too); from the
+  state reached, the map predicts again. In the ``multi`` scene about 44% of the gait
+  ticks have a femur saturating, for one to three periods at the start of the tick.
+  Robots with the same stretch to run by the reference run it together.
 
 So each period is run either by the reference or by a map that equals it to rounding
 (the tests hold the two to 1e-9). The bank works on any joint shape ``(..., 3)``:
 ``(6, 3)`` for one robot, ``(N, 6, 3)`` for N robots stepped together, with the same
-code for every N. The maps need gains per joint type (``(3,)`` or a scalar); other
-gains (per joint, a tuning population) run the reference for every period.
+code for every N, and each of N robots gets bit for bit the numbers it gets alone
+(:func:`advance_together` steps N banks of one robot that way). The maps need gains
+per joint type (``(3,)`` or a scalar); other gains (per joint, a tuning population) run
+the reference for every period.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -169,6 +171,7 @@ class JointBank:
         self.shape: tuple[int, ...] = tuple(self.pid.shape)
         self.track_iae = bool(track_iae)
         self._maps: dict[tuple[int, bool], _Maps] = {}
+        self._group_pids: dict[tuple[int, ...], PID] = {}
         self._type_gains = self._per_type_gains()
         self.reset(np.zeros(self.shape))
 
@@ -234,13 +237,25 @@ class JointBank:
         Returns the next ``z`` (a new array, the same inputs) and the last applied
         torque, N·m. Adds each period's error to the IAE when the bank keeps it.
         """
-        pid, servo, dt = self.pid, self.servo, self.servo_dt
+        nxt, tau, self._iae = self._reference(z, periods, self.pid, self._iae)
+        return nxt, tau
+
+    def _reference(
+        self, z: FloatArray, periods: int, pid: PID, iae: FloatArray | None
+    ) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+        """``periods`` servo periods of :meth:`PID.update` and :meth:`ServoModel.step` on
+        ``z`` (7, ...) with the controller ``pid`` (its state is set from ``z``).
+
+        Returns the next ``z`` (a new array), the last applied torque (N·m) and ``iae``
+        with each period's |r − θ|·dt added (None stays None).
+        """
+        servo, dt = self.servo, self.servo_dt
         r, ext = z[5], z[6]
         theta, omega = z[0], z[1]
         pid.integral, pid.derivative, pid.previous = z[2], z[3], z[4]
         for _ in range(periods):
-            if self._iae is not None:
-                self._iae = self._iae + np.abs(r - theta) * dt
+            if iae is not None:
+                iae = iae + np.abs(r - theta) * dt
             u = pid.update(r, theta, dt)
             theta, omega, tau = servo.step(theta, omega, u, ext, dt)
         nxt = np.empty_like(z)
@@ -250,7 +265,7 @@ class JointBank:
         nxt[3] = pid.derivative
         nxt[4] = pid.previous
         nxt[5:] = z[5:]
-        return nxt, tau
+        return nxt, tau, iae
 
     def _inputs(self, target: ArrayLike, external_torque: ArrayLike, where: str) -> FloatArray:
         """This state with the inputs: a new (7, *shape) array."""
@@ -350,57 +365,180 @@ class JointBank:
         self._maps[key] = maps
         return maps
 
-    def _advance_mapped(self, z: FloatArray, n: int) -> FloatArray:
-        """n periods: the linear maps where no joint touches a limit, the reference for
-        every period where one might.
+    def _robots(self, z: FloatArray) -> FloatArray:
+        """``z`` (7, *shape) as (7, R, J, 3): R robots of J legs (a view).
 
-        A period runs by the maps only when a prediction made from the actual state at
-        the start of that linear stretch shows no joint touching a limit in it; every
-        other period runs the reference step. After the first touching period the
-        reference keeps going through the periods that prediction marked as touching,
-        then the maps predict again from the state reached.
+        A robot is the last two axes of the joints' shape, ``(6, 3)`` for the hexapod
+        (a bank of shape ``(3,)`` is one robot of one leg).
         """
-        shape, dt = self.shape, self.servo_dt
-        flat = (7, -1, 3)
-        k = 0
-        while True:
-            m = n - k
-            maps = self._linear_maps(m)
-            zt = z.reshape(flat).transpose(2, 0, 1)  # (3 types, 7, M) view
-            Y = maps.predict @ zt  # (3, rows, M)
-            size = np.abs(Y[:, : 2 * m])  # |u_j| for j < m, then |ω_j| for 0 < j <= m
-            quiet = size[:, :m].max() <= self.servo.torque_limit_nm
-            if quiet and size[:, m:].max() <= self.servo.speed_limit_radps:
-                if self._iae is not None:
-                    self._iae = self._iae + self._iae_of(Y[:, 2 * m + 5 :], zt[:, 5:6], dt, shape)
-                out = np.empty_like(z)
-                out.reshape(flat)[:5] = Y[:, 2 * m : 2 * m + 5].transpose(1, 2, 0)
-                out[5:] = z[5:]
-                return out
-            over = size.max(axis=(0, 2)) > maps.limits[:, 0]
-            touched = over[:m] | over[m:]  # (m,): period j touches a limit
-            j = int(np.argmax(touched))  # the first period that touches
-            if j > 0:  # the maps up to period j, exact: no limit before it
-                if self._iae is not None:
-                    theta_k = Y[:, 2 * m + 5 : 2 * m + 5 + j]
-                    self._iae = self._iae + self._iae_of(theta_k, zt[:, 5:6], dt, shape)
-                zj = np.empty_like(z)
-                zj.reshape(flat)[:5] = (maps.state[j] @ zt).transpose(1, 2, 0)
-                zj[5:] = z[5:]
-                z = zj
-            # The reference from period j through the touching run the prediction shows.
-            run = j + 1
-            while run < m and touched[run]:
-                run += 1
-            z = self._step(z, run - j)[0]
-            k += run
-            if k == n:
-                return z
+        legs = self.shape[-2] if len(self.shape) >= 2 else 1
+        return z.reshape(7, -1, legs, 3)
 
-    @staticmethod
-    def _iae_of(
-        theta_k: FloatArray, r: FloatArray, dt: float, shape: tuple[int, ...]
-    ) -> FloatArray:
-        """Σ_k |r − θ_k|·dt over the periods of ``theta_k`` (3, k, M), back to ``shape``."""
-        e = (np.abs(r - theta_k) * dt).sum(axis=1)  # (3, M)
-        return np.asarray(e.T.reshape(shape))
+    def _pid_for(self, shape: tuple[int, ...]) -> PID:
+        """A PID with this bank's gains for joints of ``shape`` (the bank's own when it
+        is the bank's shape): the controller of a group of robots run by the reference."""
+        if shape == self.shape:
+            return self.pid
+        pid = self._group_pids.get(shape)
+        if pid is None:
+            pid = self._group_pids[shape] = PID(self.gains, self.servo.torque_limit_nm, shape)
+        return pid
+
+    def _advance_mapped(self, z: FloatArray, n: int) -> FloatArray:
+        """n periods by the linear maps where no joint touches a limit, and by the
+        reference for every period where one might, decided robot by robot."""
+        iae = None if self._iae is None else self._iae.reshape(self._robots(z).shape[1:])
+        out, iae = self._run_mapped(np.ascontiguousarray(self._robots(z)), n, iae)
+        if iae is not None:
+            self._iae = iae.reshape(self.shape)
+        return out.reshape(z.shape)
+
+    def _run_mapped(
+        self, z: FloatArray, n: int, iae: FloatArray | None
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """n periods of R robots ``z`` (7, R, J, 3); returns the state after them and
+        ``iae`` (R, J, 3) with their errors added.
+
+        The maps predict every period's torque and speed from the state now. A robot
+        none of whose joints touches a limit takes the maps' state after the n periods.
+        For any other robot the maps run up to the first period j that touches (exact:
+        no limit before it), the reference runs from j through the touching stretch the
+        prediction shows, and from the state reached the maps predict again. Robots
+        with the same j and stretch are run together; each robot gets exactly the
+        numbers it would get alone (every step is elementwise, and a matrix column
+        depends on that robot's column only).
+        """
+        robots, legs = z.shape[1], z.shape[2]
+        maps = self._linear_maps(n)
+        zt = z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, 7, R·J) view
+        Y = maps.predict @ zt  # (3, rows, R·J)
+        size = np.abs(Y[:, : 2 * n]).reshape(3, 2 * n, robots, legs).max(axis=(0, 3))
+        over = size > maps.limits  # (2n, R): |u_j| over the torque limit, |ω_j| the speed's
+        touched = over[:n] | over[n:]  # (n, R): period j touches a limit
+        quiet = ~touched.any(axis=0)
+        out = np.empty_like(z)
+        out[5:] = z[5:]
+        if iae is not None:
+            iae = iae.copy()  # the caller's array is not changed
+        if quiet.any():
+            final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0).reshape(5, robots, legs, 3)
+            out[:5, quiet] = final[:, quiet]
+            if iae is not None:
+                theta_k = Y[:, 2 * n + 5 :]
+                iae[quiet] += self._iae_of(theta_k, zt[:, 5:6], robots, legs)[quiet]
+        if quiet.all():
+            return out, iae
+        groups: dict[tuple[int, int], list[int]] = {}
+        for i in np.flatnonzero(~quiet).tolist():
+            j = int(np.argmax(touched[:, i]))  # the first period that touches
+            run = j + 1
+            while run < n and touched[run, i]:
+                run += 1
+            groups.setdefault((j, run), []).append(i)
+        cols = Y.reshape(3, -1, robots, legs)
+        for (j, run), members in groups.items():
+            idx = np.array(members)
+            zg = z[:, idx]
+            ig = None if iae is None else iae[idx]
+            if j > 0:  # the maps up to period j
+                ztg = zg.reshape(7, -1, 3).transpose(2, 0, 1)
+                if ig is not None:
+                    theta_k = cols[:, 2 * n + 5 : 2 * n + 5 + j, idx].reshape(3, j, -1)
+                    ig = ig + self._iae_of(theta_k, ztg[:, 5:6], len(idx), legs)
+                zj = np.empty_like(zg)
+                zj.reshape(7, -1, 3)[:5] = (maps.state[j] @ ztg).transpose(1, 2, 0)
+                zj[5:] = zg[5:]
+                zg = zj
+            zg, _, ig = self._reference(zg, run - j, self._pid_for(zg.shape[1:]), ig)
+            if run < n:
+                zg, ig = self._run_mapped(zg, n - run, ig)
+            out[:, idx] = zg
+            if iae is not None and ig is not None:
+                iae[idx] = ig
+        return out, iae
+
+    def _iae_of(self, theta_k: FloatArray, r: FloatArray, robots: int, legs: int) -> FloatArray:
+        """Σ_k |r − θ_k|·dt over the periods of ``theta_k`` (3, k, R·J), as (R, J, 3)."""
+        e = (np.abs(r - theta_k) * self.servo_dt).sum(axis=1)  # (3, R·J)
+        return np.asarray(e.T.reshape(robots, legs, 3))
+
+
+def advance_together(
+    banks: Sequence[JointBank],
+    targets: Sequence[ArrayLike],
+    n: int,
+    external_torques: Sequence[ArrayLike] | None = None,
+) -> list[AdvanceResult]:
+    """One gait tick of several banks stepped together: each gets its own :meth:`advance`.
+
+    The banks' states are stacked into one ``(7, R, 6, 3)`` array and run by the mapped
+    path at once (robot by robot where a limit is touched), so each bank's result
+    equals, bit for bit, what ``bank.advance(target, n, external_torque)`` would give.
+    Banks that cannot share one run (different gains, servo, period, shape or IAE
+    tracking, or gains that are not per joint type) are advanced one by one.
+
+    Parameters
+    ----------
+    banks : sequence of JointBank
+    targets : sequence of array_like, rad
+        One target per bank, broadcasting to its shape.
+    n : int
+        Servo periods (> 0).
+    external_torques : sequence of array_like, N·m, optional
+        One per bank (default 0).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a, b = JointBank(), JointBank()
+    >>> ra, rb = advance_together([a, b], [np.full((6, 3), 0.1), np.zeros((6, 3))], 10)
+    >>> bool(np.array_equal(ra.theta, JointBank().advance(np.full((6, 3), 0.1), 10).theta))
+    True
+    """
+    loads: Sequence[ArrayLike] = (
+        [0.0] * len(banks) if external_torques is None else external_torques
+    )
+    if not len(banks) == len(targets) == len(loads):
+        raise InputError(
+            f"advance_together: one target and one external torque per bank, got "
+            f"{len(banks)} banks, {len(targets)} targets, {len(loads)} torques"
+        )
+    if not (isinstance(n, int | np.integer) and n > 0):
+        raise InputError(f"advance_together: n must be a positive whole number, got {n!r}")
+    if not banks:
+        return []
+    first = banks[0]
+    shareable = first._type_gains is not None and all(
+        b.shape == first.shape
+        and b.servo_dt == first.servo_dt
+        and (b.gains is first.gains or b.gains == first.gains)
+        and (b.servo is first.servo or b.servo == first.servo)
+        and b.track_iae == first.track_iae
+        for b in banks
+    )
+    if not shareable or len(banks) == 1:
+        return [b.advance(t, n, e) for b, t, e in zip(banks, targets, loads, strict=True)]
+    z = np.empty((7, len(banks), *first.shape))
+    for i, (b, t, e) in enumerate(zip(banks, targets, loads, strict=True)):
+        z[:5, i] = b._z[:5]
+        z[5, i] = b._joint_array(t, "target", "advance")
+        z[6, i] = b._joint_array(e, "external_torque", "advance")
+    robots = first._robots(z[:, 0]).shape[1]  # robots per bank
+    legs = z.shape[-2] if len(first.shape) >= 2 else 1
+    iae0 = [b._iae for b in banks]
+    iae = None
+    if first.track_iae:
+        iae = np.stack([np.asarray(a) for a in iae0]).reshape(-1, legs, 3)
+    out, iae = first._run_mapped(np.ascontiguousarray(z.reshape(7, -1, legs, 3)), int(n), iae)
+    out = out.reshape(z.shape)
+    results = []
+    for i, b in enumerate(banks):
+        b._set_state(out[:, i])
+        tick_iae = None
+        if iae is not None:
+            before = iae0[i]
+            assert before is not None  # every bank keeps the IAE (checked above)
+            b._iae = iae[i * robots : (i + 1) * robots].reshape(b.shape)
+            tick_iae = b._iae - before
+        results.append(AdvanceResult(out[0, i], out[1, i], tick_iae, True))
+    return results

@@ -9,7 +9,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from hexakit.control import JointBank, PIDGains, ServoModel, stance_load_torque
+from hexakit.control import (
+    JointBank,
+    PIDGains,
+    ServoModel,
+    advance_together,
+    stance_load_torque,
+)
 from hexakit.control.tuning import walking_targets
 from hexakit.errors import InputError
 from hexakit.geometry import phantomx
@@ -48,7 +54,7 @@ def test_n_robots_together_equal_n_alone(run: tuple[np.ndarray, np.ndarray]) -> 
     together = np.array(_run(JointBank(shape=(n, 6, 3)), targets, loads))  # (T, 2, n, 6, 3)
     for i in range(n):
         alone = np.array(_run(JointBank(), targets[:, i], loads[:, i]))  # (T, 2, 6, 3)
-        np.testing.assert_allclose(together[:, :, i], alone, rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(together[:, :, i], alone)  # bit for bit
 
 
 @settings(max_examples=100)
@@ -105,3 +111,41 @@ def test_advance_checks_its_inputs() -> None:
     with pytest.raises(InputError, match="track_iae=True"):
         _ = bank.iae
     assert bank.advance(np.zeros((6, 3)), 10).iae is None
+
+
+@given(runs(), st.booleans())
+def test_banks_stepped_together_equal_each_alone(
+    run: tuple[np.ndarray, np.ndarray], track_iae: bool
+) -> None:
+    """advance_together gives every bank exactly (bit for bit) its own advance, whatever
+    the others do: robots that touch a limit and robots that do not, IAE included."""
+    targets, loads = run
+    n = targets.shape[1]
+    together = [JointBank(track_iae=track_iae) for _ in range(n)]
+    alone = [JointBank(track_iae=track_iae) for _ in range(n)]
+    for bank, first in zip(together + alone, [*targets[0], *targets[0]], strict=True):
+        bank.reset(first)
+    for r, e in zip(targets, loads, strict=True):
+        got = advance_together(together, list(r), 10, list(e))
+        for i, bank in enumerate(alone):
+            want = bank.advance(r[i], 10, e[i])
+            np.testing.assert_array_equal(got[i].theta, want.theta)
+            np.testing.assert_array_equal(got[i].omega, want.omega)
+            np.testing.assert_array_equal(together[i].pid.integral, bank.pid.integral)
+            if track_iae:
+                np.testing.assert_array_equal(got[i].iae, want.iae)
+                np.testing.assert_array_equal(together[i].iae, bank.iae)
+
+
+def test_advance_together_checks_and_falls_back() -> None:
+    a, b = JointBank(), JointBank(PIDGains(kp=(4.0, 5.0, 6.0)))  # different gains: one by one
+    got = advance_together([a, b], [np.full((6, 3), 0.2)] * 2, 10)
+    want = JointBank(PIDGains(kp=(4.0, 5.0, 6.0))).advance(np.full((6, 3), 0.2), 10)
+    np.testing.assert_array_equal(got[1].theta, want.theta)
+    assert advance_together([], [], 10) == []
+    with pytest.raises(InputError, match="one target and one external torque per bank"):
+        advance_together([a, b], [np.zeros((6, 3))], 10)
+    with pytest.raises(InputError, match="n must be a positive whole number"):
+        advance_together([a], [np.zeros((6, 3))], 0)
+    with pytest.raises(InputError, match=r"target must be numbers broadcasting .* \(6, 3\)"):
+        advance_together([a, JointBank()], [np.zeros((6, 3)), np.zeros((5, 3))], 10)
