@@ -30,18 +30,31 @@ import dataclasses
 import json
 import math
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexakit import __version__
-from hexakit.control import JointBank, PIDGains, stance_load_torque
+from hexakit.control import (
+    AdvanceResult,
+    JointBank,
+    PIDGains,
+    advance_together,
+    stance_load_torque,
+)
 from hexakit.errors import HexakitError, InputError, ScenarioError
-from hexakit.gait import GaitConfig, GaitGenerator, MotionCommand, gait_by_name, twist_displacement
+from hexakit.gait import (
+    GaitConfig,
+    GaitGenerator,
+    GaitOutput,
+    MotionCommand,
+    gait_by_name,
+    twist_displacement,
+)
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
@@ -66,6 +79,7 @@ __all__ = [
     "load",
     "metrics",
     "replay",
+    "run_batch",
     "save_outputs",
 ]
 
@@ -461,7 +475,16 @@ class Simulation:
         if self.done:
             return False
         t0 = time.perf_counter()
-        cfg, sc = self.config, self.scenario
+        out, load = self._before_joints()
+        res = self.joints.advance(out.joints, self.config.servo_substeps, load)
+        self._after_joints(out, res, robot_fk(res.theta, self.geometry))
+        self._wall += time.perf_counter() - t0
+        return not self.done
+
+    def _before_joints(self) -> tuple[GaitOutput, FloatArray | float]:
+        """The tick up to the joints: sensors and controller (at their period), the gait's
+        targets, and the gravity load on the joints of the feet supporting the body."""
+        cfg = self.config
         if self.tick % cfg.sensor_every == 0:
             self.readings = self.sensors.distances(self.world, *self._beam_pose)
             self.command = self.brain.decide(self._observe())
@@ -477,8 +500,12 @@ class Simulation:
             if cfg.gravity_load
             else 0.0
         )
-        res = self.joints.advance(out.joints, cfg.servo_substeps, load)
-        feet = robot_fk(res.theta, self.geometry)
+        return out, load
+
+    def _after_joints(self, out: GaitOutput, res: AdvanceResult, feet: FloatArray) -> None:
+        """The tick from the joints on: ``feet`` (6, 3) = robot_fk(res.theta), body frame;
+        contact, odometry, the world step, the log's row and the end of the run."""
+        cfg, sc = self.config, self.scenario
         # How the body rests on these feet, where it will be at the end of the tick (the
         # last tick's twist carried on: the odometry below needs the rest to make the move).
         x0, y0, yaw0 = self.world.pose
@@ -546,8 +573,6 @@ class Simulation:
             self.done, self.stop_reason = True, "max_steps"
         elif self.stop_after_ticks is not None and self.tick >= self.stop_after_ticks:
             self.done, self.stop_reason = True, "interrupted"
-        self._wall += time.perf_counter() - t0
-        return not self.done
 
     def set_duration(self, duration_s: float) -> None:
         """Run for ``duration_s`` (s, at most one day) instead of the scenario's duration."""
@@ -661,6 +686,102 @@ class Simulation:
             events=[e if isinstance(e, dict) else dict(e._asdict()) for e in events],
             maps=[m._replace(probability=m.probability.astype(np.float16)) for m in maps],
         )
+
+
+ControllerChoice = Controller | str | None
+"""A run's controller for :func:`run_batch`: an instance (copied for the run), a
+registered name (made with its defaults), or None (the scenario's own)."""
+
+
+def run_batch(
+    scenarios: Sequence[Scenario | str | Path],
+    controller: ControllerChoice | Sequence[ControllerChoice] = None,
+    config: SimConfig | None = None,
+    geometry: HexapodGeometry | None = None,
+    gains: PIDGains | None = None,
+) -> list[SimLog]:
+    """Run several independent simulations stepped together; each log is its run's alone.
+
+    Every tick, each unfinished run does its sensors, controller and gait; then the
+    joints of all of them advance together (:func:`~hexakit.control.advance_together`,
+    one ``(N, 6, 3)`` array) and their feet come from one
+    :func:`~hexakit.kinematics.body.robot_fk` call; then each run does its contact,
+    odometry, world step and log row. A run that ends (goal, duration, step cap) drops
+    out of the next ticks. Every number is computed as :meth:`Simulation.run` computes
+    it, so each log equals the log of that run alone, wall time aside (tested).
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario, built-in names or file paths
+    controller : Controller, name or None, or a list or tuple of those (one per scenario)
+        None: each scenario's own ``[controller]`` table (the IWA when it names none).
+        A name: that registered controller with its default parameters. An instance:
+        a copy of it for each run (the instance itself is not stepped).
+    config : SimConfig, optional
+        The rates, step cap and seed of every run (default :class:`SimConfig`).
+    geometry, gains : optional
+        The robot and its PID gains, shared by every run (default the PhantomX and
+        :class:`~hexakit.control.PIDGains`).
+
+    Returns
+    -------
+    list of SimLog
+        In the order of ``scenarios``. Each log's ``wall_time_s`` is the run's share
+        of the batch's time (each tick's time split among the runs still going).
+
+    Raises
+    ------
+    InputError
+        ``controller`` is a sequence of another length than ``scenarios``, or a name
+        no controller is registered under.
+
+    Examples
+    --------
+    >>> logs = run_batch(["front-right", "front-left"], config=SimConfig(max_steps=20))
+    >>> [log.stop_reason for log in logs]
+    ['max_steps', 'max_steps']
+    """
+    import copy
+
+    scenes = [sc if isinstance(sc, Scenario) else load(sc) for sc in scenarios]
+    if isinstance(controller, list | tuple):
+        choices: list[ControllerChoice] = list(controller)
+        if len(choices) != len(scenes):
+            raise InputError(
+                f"run_batch: one controller per scenario, got {len(choices)} controllers "
+                f"for {len(scenes)} scenarios"
+            )
+    else:
+        choices = [cast(ControllerChoice, controller)] * len(scenes)
+    cfg = config if config is not None else SimConfig()
+    robot = geometry if geometry is not None else phantomx()
+    pid_gains = gains if gains is not None else PIDGains()
+    sims = []
+    for sc, choice in zip(scenes, choices, strict=True):
+        brain = (
+            controller_for(sc)
+            if choice is None
+            else controller_for(sc, choice)
+            if isinstance(choice, str)
+            else copy.deepcopy(choice)
+        )
+        sims.append(Simulation(sc, brain, cfg, robot, pid_gains))
+    n = cfg.servo_substeps
+    running = [s for s in sims if not s.done]
+    while running:
+        t0 = time.perf_counter()
+        before = [s._before_joints() for s in running]
+        results = advance_together(
+            [s.joints for s in running], [o.joints for o, _ in before], n, [e for _, e in before]
+        )
+        feet = robot_fk(np.stack([r.theta for r in results]), robot)
+        for i, (s, (out, _), res) in enumerate(zip(running, before, results, strict=True)):
+            s._after_joints(out, res, feet[i])
+        share = (time.perf_counter() - t0) / len(running)
+        for s in running:
+            s._wall += share
+        running = [s for s in running if not s.done]
+    return [s.log() for s in sims]
 
 
 def replay(log: SimLog, source: str = "the log") -> Simulation:
