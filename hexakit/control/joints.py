@@ -412,22 +412,31 @@ class JointBank:
         maps = self._linear_maps(n)
         zt = z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, 7, R·J) view
         Y = maps.predict @ zt  # (3, rows, R·J)
-        size = np.abs(Y[:, : 2 * n]).reshape(3, 2 * n, robots, legs).max(axis=(0, 3))
-        over = size > maps.limits  # (2n, R): |u_j| over the torque limit, |ω_j| the speed's
-        touched = over[:n] | over[n:]  # (n, R): period j touches a limit
-        quiet = ~touched.any(axis=0)
-        out = np.empty_like(z)
-        out[5:] = z[5:]
+        size = np.abs(Y[:, : 2 * n])  # |u_j| for j < n, then |ω_j| for 0 < j <= n
         if iae is not None:
             iae = iae.copy()  # the caller's array is not changed
-        if quiet.any():
-            final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0).reshape(5, robots, legs, 3)
+        out = np.empty(z.shape)
+        out[5:] = z[5:]
+        theta_k = Y[:, 2 * n + 5 :]
+        final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0).reshape(5, robots, legs, 3)
+        servo = self.servo
+        if (
+            size[:, :n].max() <= servo.torque_limit_nm
+            and size[:, n:].max() <= servo.speed_limit_radps
+        ):  # no joint of any robot touches a limit: the maps alone
+            out[:5] = final
+            if iae is not None:
+                iae += self._iae_of(theta_k, zt[:, 5:6], robots, legs)
+            return out, iae
+        per_robot = size.reshape(3, 2 * n, robots, legs).max(axis=(0, 3))  # (2n, R)
+        over = per_robot > maps.limits  # |u_j| over the torque limit, |ω_j| the speed's
+        touched = over[:n] | over[n:]  # (n, R): period j touches a limit
+        quiet = ~touched.any(axis=0)
+        n_quiet = int(quiet.sum())
+        if n_quiet:
             out[:5, quiet] = final[:, quiet]
             if iae is not None:
-                theta_k = Y[:, 2 * n + 5 :]
                 iae[quiet] += self._iae_of(theta_k, zt[:, 5:6], robots, legs)[quiet]
-        if quiet.all():
-            return out, iae
         groups: dict[tuple[int, int], list[int]] = {}
         for i in np.flatnonzero(~quiet).tolist():
             j = int(np.argmax(touched[:, i]))  # the first period that touches
@@ -435,27 +444,43 @@ class JointBank:
             while run < n and touched[run, i]:
                 run += 1
             groups.setdefault((j, run), []).append(i)
+        if len(groups) == 1 and not n_quiet:  # every robot the same way (one robot alone)
+            ((j, run),) = groups
+            return self._run_stretch(z, Y, j, run, n, iae)
         cols = Y.reshape(3, -1, robots, legs)
         for (j, run), members in groups.items():
             idx = np.array(members)
-            zg = z[:, idx]
             ig = None if iae is None else iae[idx]
-            if j > 0:  # the maps up to period j
-                ztg = zg.reshape(7, -1, 3).transpose(2, 0, 1)
-                if ig is not None:
-                    theta_k = cols[:, 2 * n + 5 : 2 * n + 5 + j, idx].reshape(3, j, -1)
-                    ig = ig + self._iae_of(theta_k, ztg[:, 5:6], len(idx), legs)
-                zj = np.empty_like(zg)
-                zj.reshape(7, -1, 3)[:5] = (maps.state[j] @ ztg).transpose(1, 2, 0)
-                zj[5:] = zg[5:]
-                zg = zj
-            zg, _, ig = self._reference(zg, run - j, self._pid_for(zg.shape[1:]), ig)
-            if run < n:
-                zg, ig = self._run_mapped(zg, n - run, ig)
+            zg, ig = self._run_stretch(
+                z[:, idx], cols[:, :, idx].reshape(3, -1, len(idx) * legs), j, run, n, ig
+            )
             out[:, idx] = zg
             if iae is not None and ig is not None:
                 iae[idx] = ig
         return out, iae
+
+    def _run_stretch(
+        self, z: FloatArray, Y: FloatArray, j: int, run: int, n: int, iae: FloatArray | None
+    ) -> tuple[FloatArray, FloatArray | None]:
+        """Robots ``z`` (7, G, J, 3) whose first touching period is ``j`` and whose
+        touching stretch ends before ``run``: the maps' prediction ``Y`` (3, rows, G·J)
+        up to j, the reference through the stretch, then :meth:`_run_mapped` for the
+        periods left of the n."""
+        z = np.ascontiguousarray(z)  # (a robot subset from fancy indexing may not be)
+        legs = z.shape[2]
+        if j > 0:  # the maps up to period j: exact, no limit before it
+            zt = z.reshape(7, -1, 3).transpose(2, 0, 1)
+            if iae is not None:
+                theta_k = Y[:, 2 * n + 5 : 2 * n + 5 + j]
+                iae = iae + self._iae_of(theta_k, zt[:, 5:6], z.shape[1], legs)
+            zj = np.empty(z.shape)
+            zj.reshape(7, -1, 3)[:5] = (self._linear_maps(n).state[j] @ zt).transpose(1, 2, 0)
+            zj[5:] = z[5:]
+            z = zj
+        z, _, iae = self._reference(z, run - j, self._pid_for(z.shape[1:]), iae)
+        if run < n:
+            z, iae = self._run_mapped(z, n - run, iae)
+        return z, iae
 
     def _iae_of(self, theta_k: FloatArray, r: FloatArray, robots: int, legs: int) -> FloatArray:
         """Σ_k |r − θ_k|·dt over the periods of ``theta_k`` (3, k, R·J), as (R, J, 3)."""
