@@ -27,6 +27,7 @@ and ends early at the goal; its log says which (``stop_reason``) and how it was 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import json
 import math
 import time
@@ -59,11 +60,12 @@ from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
-from hexakit.kinematics.body import robot_fk, robot_points, rotation_rpy
+from hexakit.kinematics.body import robot_fk, robot_points
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
 from hexakit.kinematics.odometry import fit_rigid_2d
 from hexakit.kinematics.support import stability_margin
 from hexakit.mapping.grid import MapSnapshot
+from hexakit.planar import to_world, to_world_xy
 from hexakit.simlog import BLOCK_TICKS, SimLog, metrics, save_outputs
 from hexakit.world import ProximitySensors, Scenario, World, load_scenario
 from hexakit.world.scenario import MAX_DURATION_S
@@ -230,12 +232,30 @@ def body_band(
     to the highest. An obstacle whose z-range misses it passes under or over the body;
     the feet and shins are the footholds' business (:meth:`World.foot_blocked`).
     """
-    half = 0.5 * geometry.body_thickness_m
-    corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
+    corners = _plate_corners(geometry)
     if leg_points is not None:
         corners = np.concatenate([corners, np.asarray(leg_points)[:, :3].reshape(-1, 3)])
-    z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
+    # The third row of R(roll, pitch, 0): a body point's world height above the origin.
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    z = corners @ np.array([-sp, sr * cp, cr * cp]) + z_m
     return float(z.min()), float(z.max())
+
+
+@functools.lru_cache(maxsize=8)
+def _plate_corners(geometry: HexapodGeometry) -> FloatArray:
+    """(2k, 3) m, body frame: the outline's corners at the plate's bottom and top."""
+    half = 0.5 * geometry.body_thickness_m
+    corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
+    corners.setflags(write=False)
+    return corners
+
+
+def _level_xy(p: FloatArray, roll: float, pitch: float) -> tuple[float, float]:
+    """The body point ``p`` (3,) m seen from above: x, y of R(roll, pitch, 0)·p, m, in the
+    level heading frame (the first two rows of :func:`rotation_rpy` with yaw 0)."""
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    x, y, z = p
+    return (cp * x + sp * sr * y + sp * cr * z, cr * y - sr * z)
 
 
 MAX_RESERVED_TICKS = 720_000
@@ -455,9 +475,8 @@ class Simulation:
 
     def _walk_to_world(self, xy: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(k, 2) walking-frame xy → world x, y (k,), m: the body's planar pose applied."""
-        x, y, yaw = self.world.pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        return x + c * xy[:, 0] - s * xy[:, 1], y + s * xy[:, 0] + c * xy[:, 1]
+        w = to_world(xy, self.world.pose)
+        return w[:, 0], w[:, 1]
 
     def _walk_ground(self, xy: FloatArray) -> FloatArray:
         """The gait's view of the ground: (k, 2) walking-frame xy → (k,) world z, m."""
@@ -508,12 +527,11 @@ class Simulation:
         cfg, sc = self.config, self.scenario
         # How the body rests on these feet, where it will be at the end of the tick (the
         # last tick's twist carried on: the odometry below needs the rest to make the move).
-        x0, y0, yaw0 = self.world.pose
+        pose = self.world.pose
         mx, my, mth = twist_displacement(*self._twist, cfg.gait_dt_s)
-        c0, s0 = math.cos(yaw0), math.sin(yaw0)
         rest = _rest(  # rest_on_ground on checked arrays; the margin is the log's to compute
             feet,
-            np.array([x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my, yaw0 + mth]),
+            np.array([*to_world_xy(mx, my, pose), pose[2] + mth]),
             self._ground_height,
             np.array(self._attitude[0]),
             np.array(self._attitude[1]),
@@ -557,7 +575,7 @@ class Simulation:
         cols.feet_body[k] = feet
         cols.stance[k] = support
         cols.feet_heading[k] = rest.feet_heading[:, :2]
-        cols.com_xy[k] = rotation_rpy(*self._attitude, 0.0)[:2] @ self._com
+        cols.com_xy[k] = _level_xy(self._com, *self._attitude)
         cols.readings[k] = self.readings
         cols.state[k] = cols.state_code(self.brain.state)
         cols.clearance[k] = self.world.clearance()

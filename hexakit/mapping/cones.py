@@ -45,6 +45,7 @@ from numpy.typing import ArrayLike
 
 from hexakit.errors import InputError
 from hexakit.mapping.grid import OccupancyGrid, logit
+from hexakit.planar import to_world
 
 
 class SensorCone(NamedTuple):
@@ -127,12 +128,8 @@ def update_from_readings(
     hit = hit_cone[which]
 
     # The arc cell of each ray of a cone that hit, and its share of the hit.
-    x, y, yaw = pose
-    c, s = math.cos(yaw), math.sin(yaw)
-    origin = np.column_stack(
-        [x + c * mount[:, 0] - s * mount[:, 1], y + s * mount[:, 0] + c * mount[:, 1]]
-    )
-    a = yaw + bearing
+    origin = to_world(mount, pose)  # the sensors' positions, world frame
+    a = pose[2] + bearing
     ends = origin + length[:, None] * np.column_stack([np.cos(a), np.sin(a)])
     grid.ensure_points(ends)
     ij = np.floor(ends / grid.cell_m).astype(np.int64)

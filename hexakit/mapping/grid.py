@@ -50,6 +50,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexakit.errors import InputError
+from hexakit.planar import to_world
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -362,8 +363,7 @@ class OccupancyGrid:
             return
         if not (np.all(np.isfinite(d)) and np.all(d >= 0) and np.all(np.isfinite(bearing))):
             raise InputError("update_rays: distances must be finite and >= 0, bearings finite")
-        c, s = math.cos(yaw), math.sin(yaw)
-        origin = np.column_stack([x + c * ob[:, 0] - s * ob[:, 1], y + s * ob[:, 0] + c * ob[:, 1]])
+        origin = to_world(ob, (x, y, yaw))  # the sensors' positions, world frame
         a = yaw + bearing
         u = np.column_stack([np.cos(a), np.sin(a)])
         end = origin + d[:, None] * u
