@@ -134,15 +134,206 @@ def distance_to(obstacle: Obstacle, point: tuple[float, float]) -> float:
     return -d if inside else d
 
 
+class BoxGrid:
+    """A uniform grid of square cells over axis-aligned boxes (a bucket hash): which boxes
+    hold a point, or meet a query box, without testing every box.
+
+    Every box is listed in each cell it overlaps, once, when the grid is built. A question
+    about a point tests only the boxes listed in the point's cell; about a query box (a
+    ray's, a group of points'), only those listed in the cells it covers. The answers are
+    exact (closed boxes: a point on an edge is inside); only the work depends on the grid,
+    so a question costs the same in a field of 10 boxes as in one of 1000 at the same
+    density near it. :func:`boxes_holding` and :func:`boxes_meeting` are the same answers
+    by testing every box (the reference).
+
+    A coordinate's column is ``trunc(clip(x·(1/cell) + (1 − x0/cell), 0, n + 1))``, a
+    non-decreasing function of x (every step is rounded the same way), so a point inside a
+    box always falls in one of the cells the box is listed in. Columns 0 and n + 1 (rows
+    likewise) are an empty border where every coordinate beyond the boxes falls (NaN too).
+
+    Parameters
+    ----------
+    bbox : (k, 4) ndarray, m
+        (x_lo, y_lo, x_hi, y_hi) of each box, world frame.
+    cell_m : float, optional, m
+        The cells' side. Default: the larger of a typical box's size (the median of the
+        boxes' larger sides) and the side that makes as many cells as boxes over the
+        boxes' extent, so that a cell lists a few boxes whatever their number.
+    """
+
+    SMALL = 64
+    """Up to this many points are looked up one by one in Python (each a few operations
+    on floats), beyond it with numpy over all points (a fixed cost of some twenty array
+    operations, which the loop beats for the 6 to 50 points of a control tick)."""
+
+    def __init__(self, bbox: FloatArray, cell_m: float | None = None) -> None:
+        bbox = np.asarray(bbox, dtype=np.float64).reshape(-1, 4)
+        self.bbox = bbox
+        k = len(bbox)
+        self.count = k
+        """The number of boxes."""
+        self.x0 = float(bbox[:, 0].min()) if k else 0.0
+        self.y0 = float(bbox[:, 1].min()) if k else 0.0
+        self.x1 = float(bbox[:, 2].max()) if k else -1.0
+        self.y1 = float(bbox[:, 3].max()) if k else -1.0
+        """The boxes' extent (m): every box lies in [x0, x1] × [y0, y1]."""
+        width, depth = max(self.x1 - self.x0, 0.0), max(self.y1 - self.y0, 0.0)
+        if cell_m is None:
+            sides = np.maximum(bbox[:, 2] - bbox[:, 0], bbox[:, 3] - bbox[:, 1])
+            typical = float(np.median(sides)) if k else 1.0
+            cell_m = max(typical, math.sqrt(width * depth / max(k, 1)), width / 1024, depth / 1024)
+        if not (math.isfinite(cell_m) and cell_m > 0.0):
+            cell_m = max(width, depth, 1.0)
+        self.cell_m = float(cell_m)
+        self.inv_cell = 1.0 / self.cell_m
+        self.off_x = 1.0 - self.x0 * self.inv_cell
+        self.off_y = 1.0 - self.y0 * self.inv_cell
+        # Interior columns 1 … nx and rows 1 … ny: where the extent's far corner falls.
+        self.nx = int(self.x1 * self.inv_cell + self.off_x) if k else 0
+        self.ny = int(self.y1 * self.inv_cell + self.off_y) if k else 0
+        self.columns = self.nx + 2  # with the border
+        self.rows = self.ny + 2
+        cx0, cx1 = self.column(bbox[:, 0]), self.column(bbox[:, 2])
+        cy0, cy1 = self.row(bbox[:, 1]), self.row(bbox[:, 3])
+        cells: list[list[int]] = [[] for _ in range(self.columns * self.rows)]
+        for i, (a, b, c, d) in enumerate(
+            zip(cx0.tolist(), cx1.tolist(), cy0.tolist(), cy1.tolist(), strict=True)
+        ):
+            for row in range(c, d + 1):
+                for col in range(a, b + 1):
+                    cells[row * self.columns + col].append(i)
+        rows = [(float(a), float(b), float(c), float(d)) for a, b, c, d in bbox.tolist()]
+        self.cells: list[tuple[tuple[int, float, float, float, float], ...]] = [
+            tuple((i, *rows[i]) for i in boxes) for boxes in cells
+        ]
+        """Per cell (row · columns + column): its boxes as (index, x_lo, y_lo, x_hi, y_hi),
+        in index order."""
+        sizes = np.array([len(c) for c in cells], dtype=np.intp)
+        self.starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.intp)
+        """The same lists as flat arrays: cell c lists ``items[starts[c] : starts[c + 1]]``."""
+        self.items = np.array([i for c in cells for i in c], dtype=np.intp)
+
+    def column(self, x: FloatArray) -> NDArray[np.intp]:
+        """The grid column of world x ``(n,)`` (m): 0 … nx + 1 (0, nx + 1: the border)."""
+        u = np.fmin(np.fmax(x * self.inv_cell + self.off_x, 0.0), self.nx + 1.0)
+        return u.astype(np.intp)
+
+    def row(self, y: FloatArray) -> NDArray[np.intp]:
+        """The grid row of world y ``(n,)`` (m): 0 … ny + 1 (0, ny + 1: the border)."""
+        u = np.fmin(np.fmax(y * self.inv_cell + self.off_y, 0.0), self.ny + 1.0)
+        return u.astype(np.intp)
+
+    def holding(self, x: FloatArray, y: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """The pairs (point, box) with the point in the box (closed), for points ``x``,
+        ``y`` ``(n,)`` (m, world frame); sorted by point, then box. The same as
+        :func:`boxes_holding` (the reference)."""
+        if len(x) <= self.SMALL:
+            return self._holding_loop(x, y)
+        return self._holding_array(x, y)
+
+    def _holding_loop(
+        self, x: FloatArray, y: FloatArray
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """:meth:`holding` one point at a time (Python floats: the same IEEE operations)."""
+        pts: list[int] = []
+        boxes: list[int] = []
+        x0, y0, x1, y1 = self.x0, self.y0, self.x1, self.y1
+        inv, ox, oy, columns, cells = (
+            self.inv_cell,
+            self.off_x,
+            self.off_y,
+            self.columns,
+            self.cells,
+        )
+        for i, (px, py) in enumerate(zip(x.tolist(), y.tolist(), strict=True)):
+            if not (x0 <= px <= x1 and y0 <= py <= y1):  # beyond every box (or NaN)
+                continue
+            for j, bx0, by0, bx1, by1 in cells[int(py * inv + oy) * columns + int(px * inv + ox)]:
+                if bx0 <= px <= bx1 and by0 <= py <= by1:
+                    pts.append(i)
+                    boxes.append(j)
+        return np.array(pts, dtype=np.intp), np.array(boxes, dtype=np.intp)
+
+    def _holding_array(
+        self, x: FloatArray, y: FloatArray
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """:meth:`holding` with numpy over all points (for many points)."""
+        cells = self.row(y) * self.columns + self.column(x)
+        start = self.starts[cells]
+        count = self.starts[cells + 1] - start
+        total = int(count.sum())
+        if total == 0:
+            return np.zeros(0, np.intp), np.zeros(0, np.intp)
+        first = np.cumsum(count) - count  # where each point's run begins in the pairs
+        p = np.repeat(np.arange(len(x)), count)
+        o = self.items[np.arange(total) + np.repeat(start - first, count)]
+        b = self.bbox[o]
+        qx, qy = x[p], y[p]
+        keep = (qx >= b[:, 0]) & (qx <= b[:, 2]) & (qy >= b[:, 1]) & (qy <= b[:, 3])
+        return p[keep], o[keep]
+
+    def meeting(self, lo: tuple[float, float], hi: tuple[float, float]) -> NDArray[np.intp]:
+        """The boxes (sorted indices) that meet the query box [lo, hi] (closed; (x, y) of
+        its lower and upper corners, m, world frame). The same as :func:`boxes_meeting`."""
+        qx0, qy0 = lo
+        qx1, qy1 = hi
+        if not (qx0 <= self.x1 and qx1 >= self.x0 and qy0 <= self.y1 and qy1 >= self.y0):
+            return np.zeros(0, np.intp)  # beyond every box (or NaN)
+        c = self.column(np.array([qx0, qx1]))
+        r = self.row(np.array([qy0, qy1]))
+        c0, c1, r0, r1 = int(c[0]), int(c[1]), int(r[0]), int(r[1])
+        if (c1 - c0 + 1) * (r1 - r0 + 1) > self.count:  # a big query: test every box
+            return boxes_meeting(self.bbox, lo, hi)
+        found: set[int] = set()
+        cells, columns = self.cells, self.columns
+        for row in range(r0, r1 + 1):
+            for cell in cells[row * columns + c0 : row * columns + c1 + 1]:
+                for j, bx0, by0, bx1, by1 in cell:
+                    if bx0 <= qx1 and bx1 >= qx0 and by0 <= qy1 and by1 >= qy0:
+                        found.add(j)
+        return np.array(sorted(found), dtype=np.intp)
+
+
+def boxes_holding(
+    bbox: FloatArray, x: FloatArray, y: FloatArray
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """The pairs (point, box) with the point in the box (closed), by testing every box:
+    the reference for :meth:`BoxGrid.holding`. ``bbox`` ``(k, 4)`` (x_lo, y_lo, x_hi,
+    y_hi), ``x``, ``y`` ``(n,)``, m, world frame; sorted by point, then box."""
+    px, py = x[:, None], y[:, None]
+    near = (px >= bbox[:, 0]) & (px <= bbox[:, 2]) & (py >= bbox[:, 1]) & (py <= bbox[:, 3])
+    p, o = np.nonzero(near)
+    return p.astype(np.intp), o.astype(np.intp)
+
+
+def boxes_meeting(
+    bbox: FloatArray, lo: tuple[float, float], hi: tuple[float, float]
+) -> NDArray[np.intp]:
+    """The boxes (sorted indices into ``bbox`` ``(k, 4)``) that meet the query box
+    [lo, hi] (closed), by testing every box: the reference for :meth:`BoxGrid.meeting`."""
+    meet = (
+        (bbox[:, 0] <= hi[0])
+        & (bbox[:, 2] >= lo[0])
+        & (bbox[:, 1] <= hi[1])
+        & (bbox[:, 3] >= lo[1])
+    )
+    return np.flatnonzero(meet).astype(np.intp)
+
+
 class Prisms:
     """Obstacles as arrays, for vectorised queries of many points and rays at once.
 
     The world (:class:`~hexakit.world.world.World`) asks these questions every tick: which
-    footprints hold a point (the feet, the ground under them), and where a 3D ray first
-    meets each prism (the sensors). Everything is numpy over (points × obstacles) pairs,
-    pruned by the obstacles' bounding boxes first, so a field of 1000 obstacles costs
-    little more than one of ten. Metres, world frame; footprints are closed (a point on an
-    outline is inside).
+    footprints hold a point (the feet, the ground under them), and where a horizontal ray
+    crosses each footprint (the sensors). A :class:`BoxGrid` of the footprints' bounding
+    boxes, built once, picks the few obstacles near a point or a ray; only those are
+    tested exactly, numpy over the (point × obstacle) pairs. So a field of 1000 obstacles
+    costs no more than one of ten, at the same density around the robot. Metres, world
+    frame; footprints are closed (a point on an outline is inside).
+
+    :meth:`containing_reference` and :meth:`ray_spans_reference` are the same questions
+    answered by testing every obstacle's bounding box (the definition; the tests prove
+    the indexed answers equal to them).
 
     Parameters
     ----------
@@ -152,7 +343,8 @@ class Prisms:
     """
 
     CHUNK = 4096
-    """Points (or rays) handled per block, so the (points × obstacles) masks stay small."""
+    """Points (or rays) the reference handles per block, so its (points × obstacles) masks
+    stay small."""
 
     def __init__(self, obstacles: tuple[Obstacle, ...], labels: tuple[int, ...] | None = None):
         self.obstacles = tuple(obstacles)
@@ -173,6 +365,8 @@ class Prisms:
             [np.vstack([p, np.repeat(p[-1:], v - len(p), axis=0)]) for p in outlines]
         ).reshape(k, v, 2)
         self.edges = np.roll(self.verts, -1, axis=1) - self.verts
+        # Outward normal of each edge (counter-clockwise outlines), for the rays.
+        self.normals = np.stack([self.edges[..., 1], -self.edges[..., 0]], axis=-1)
         lo = np.where(
             self.is_circle[:, None], self.circle[:, :2] - self.circle[:, 2:], self.verts.min(1)
         )
@@ -180,47 +374,94 @@ class Prisms:
             self.is_circle[:, None], self.circle[:, :2] + self.circle[:, 2:], self.verts.max(1)
         )
         self.bbox = np.concatenate([lo, hi], axis=1).reshape(k, 4)  # x_lo, y_lo, x_hi, y_hi
+        self.grid = BoxGrid(self.bbox)
+        """The bounding boxes' grid: which obstacles are near a point or a ray."""
 
     def __len__(self) -> int:
         return len(self.obstacles)
 
+    # ------------------------------------------------------------------ points
     def containing(self, x: FloatArray, y: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """The pairs (point, obstacle) with the point inside the obstacle's footprint.
 
-        ``x`` and ``y`` are flat ``(n,)`` arrays (m, world frame); returns two index arrays
-        of equal length: positions into ``x`` and into the obstacles (not labels).
+        ``x`` and ``y`` are flat ``(n,)`` float arrays (m, world frame); returns two index
+        arrays of equal length, sorted by point then obstacle: positions into ``x`` and
+        into the obstacles (not labels). Only the obstacles whose bounding box holds the
+        point (found by the grid) are tested; the answer is :meth:`containing_reference`'s.
         """
+        p, o = self.grid.holding(x, y)
+        if len(p) == 0:
+            return p, o
+        return self._holding(p, o, x[p], y[p])
+
+    def containing_reference(
+        self, x: FloatArray, y: FloatArray
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """:meth:`containing` by testing every obstacle's bounding box (the reference)."""
         pts_out, obs_out = [], []
         for s in range(0, len(x), self.CHUNK):
-            px, py = x[s : s + self.CHUNK, None], y[s : s + self.CHUNK, None]
-            b = self.bbox
-            near = (px >= b[:, 0]) & (px <= b[:, 2]) & (py >= b[:, 1]) & (py <= b[:, 3])
-            p, o = np.nonzero(near)
-            qx, qy = px[p, 0], py[p, 0]
-            circ = self.is_circle[o]
-            c = self.circle[o]
-            in_circle = np.hypot(qx - c[:, 0], qy - c[:, 1]) <= c[:, 2]
-            a, e = self.verts[o], self.edges[o]
-            cross = e[..., 0] * (qy[:, None] - a[..., 1]) - e[..., 1] * (qx[:, None] - a[..., 0])
-            in_poly = np.all(cross >= 0.0, axis=1)
-            keep = np.where(circ, in_circle, in_poly)
-            pts_out.append(p[keep] + s)
-            obs_out.append(o[keep])
+            px, py = x[s : s + self.CHUNK], y[s : s + self.CHUNK]
+            p, o = boxes_holding(self.bbox, px, py)
+            p, o = self._holding(p, o, px[p], py[p])
+            pts_out.append(p + s)
+            obs_out.append(o)
         if not pts_out:
             return np.zeros(0, np.intp), np.zeros(0, np.intp)
         return np.concatenate(pts_out), np.concatenate(obs_out)
 
+    def _holding(
+        self, p: NDArray[np.intp], o: NDArray[np.intp], qx: FloatArray, qy: FloatArray
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """The pairs (p, o), whose point (qx, qy) (m) is in the footprint's bounding box,
+        that are in the footprint: within the circle (distance ≤ radius), or on the inner
+        side of every edge of the polygon (cross product ≥ 0, counter-clockwise)."""
+        c = self.circle[o]
+        in_circle = np.hypot(qx - c[:, 0], qy - c[:, 1]) <= c[:, 2]
+        a, e = self.verts[o], self.edges[o]
+        cross = e[..., 0] * (qy[:, None] - a[..., 1]) - e[..., 1] * (qx[:, None] - a[..., 0])
+        in_poly = np.all(cross >= 0.0, axis=1)
+        keep = np.where(self.is_circle[o], in_circle, in_poly)
+        return p[keep], o[keep]
+
+    # -------------------------------------------------------------------- rays
     def ray_spans(
         self, origin: FloatArray, direction: FloatArray, length: FloatArray
     ) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
         """Where horizontal rays cross the footprints: pairs (ray, obstacle, t_in, t_out).
 
         Ray r is origin[r] + t·direction[r] for 0 ≤ t ≤ length[r]: ``origin`` ``(n, 2)`` m,
-        ``direction`` ``(n, 2)`` unit vectors, ``length`` ``(n,)`` m. For each footprint a
-        ray crosses, t_in ≤ t_out are where it enters and leaves (t_in < 0 when the ray
-        starts inside), clipped to nothing: only pairs with t_out ≥ 0 and t_in ≤ length.
-        Polygons by Cyrus–Beck clipping against each edge, circles by the quadratic.
+        ``direction`` ``(n, 2)`` unit vectors, ``length`` ``(n,)`` m, world frame. For each
+        footprint a ray crosses, t_in ≤ t_out are where it enters and leaves (t_in < 0 when
+        the ray starts inside), clipped to nothing: only pairs with t_out ≥ 0 and
+        t_in ≤ length. Sorted by ray, then obstacle.
+
+        The rays of one reading start near the robot and are short, so the grid first
+        picks the obstacles that meet the box around all of them, and only those are
+        tested against each ray; the answer is :meth:`ray_spans_reference`'s.
         """
+        end = origin + direction * length[:, None]
+        lo, hi = np.minimum(origin, end), np.maximum(origin, end)
+        if len(lo) == 0:
+            return self._spans(
+                np.zeros(0, np.intp), np.zeros(0, np.intp), origin, direction, length
+            )
+        x_lo, y_lo = np.fmin.reduce(lo, axis=0).tolist()  # fmin, fmax: a NaN ray aside
+        x_hi, y_hi = np.fmax.reduce(hi, axis=0).tolist()
+        near = self.grid.meeting((x_lo, y_lo), (x_hi, y_hi))
+        b = self.bbox[near]
+        meet = (
+            (lo[:, None, 0] <= b[:, 2])
+            & (hi[:, None, 0] >= b[:, 0])
+            & (lo[:, None, 1] <= b[:, 3])
+            & (hi[:, None, 1] >= b[:, 1])
+        )
+        r, j = np.nonzero(meet)
+        return self._spans(r, near[j], origin, direction, length)
+
+    def ray_spans_reference(
+        self, origin: FloatArray, direction: FloatArray, length: FloatArray
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
+        """:meth:`ray_spans` by testing every obstacle's bounding box (the reference)."""
         out: list[tuple[Any, Any, Any, Any]] = []
         for s in range(0, len(origin), self.CHUNK):
             sl = slice(s, s + self.CHUNK)
@@ -235,34 +476,8 @@ class Prisms:
                 & (hi[:, None, 1] >= b[:, 1])
             )
             r, k = np.nonzero(near)
-            ro, rd = o[r], d[r]
-            # circles: |ro + t·rd − c|² = R²
-            c = self.circle[k]
-            oc = ro - c[:, :2]
-            half_b = np.sum(oc * rd, axis=1)
-            disc = half_b**2 - (np.sum(oc * oc, axis=1) - c[:, 2] ** 2)
-            root = np.sqrt(np.maximum(disc, 0.0))
-            c_in = np.where(disc >= 0, -half_b - root, np.inf)
-            c_out = np.where(disc >= 0, -half_b + root, -np.inf)
-            # polygons: outward normal n of each edge (counter-clockwise outlines); inside
-            # where n·(p − a) ≤ 0, i.e. t·(n·d) ≤ n·(a − o).
-            a, e = self.verts[k], self.edges[k]
-            n = np.stack([e[..., 1], -e[..., 0]], axis=-1)
-            num = np.sum(n * (a - ro[:, None, :]), axis=-1)
-            den = np.sum(n * rd[:, None, :], axis=-1)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = num / den
-            entering = den < 0
-            leaving = den > 0
-            p_in = np.max(np.where(entering, ratio, -np.inf), axis=1)
-            p_out = np.min(np.where(leaving, ratio, np.inf), axis=1)
-            parallel_out = np.any((den == 0) & (num < 0), axis=1)
-            p_in = np.where(parallel_out, np.inf, p_in)
-            circ = self.is_circle[k]
-            t_in = np.where(circ, c_in, p_in)
-            t_out = np.where(circ, c_out, p_out)
-            keep = (t_in <= t_out) & (t_out >= 0.0) & (t_in <= L[r])
-            out.append((r[keep] + s, k[keep], t_in[keep], t_out[keep]))
+            r, k, t_in, t_out = self._spans(r, k, o, d, L)
+            out.append((r + s, k, t_in, t_out))
         if not out:
             empty = np.zeros(0)
             return np.zeros(0, np.intp), np.zeros(0, np.intp), empty, empty
@@ -272,3 +487,42 @@ class Prisms:
             np.concatenate([q[2] for q in out]),
             np.concatenate([q[3] for q in out]),
         )
+
+    def _spans(
+        self,
+        r: NDArray[np.intp],
+        k: NDArray[np.intp],
+        o: FloatArray,
+        d: FloatArray,
+        L: FloatArray,
+    ) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
+        """The pairs (ray r, obstacle k), whose bounding boxes meet, that really cross:
+        polygons by Cyrus–Beck clipping against each edge, circles by the quadratic;
+        returns (r, k, t_in, t_out) of those kept (``o``, ``d``, ``L``: see :meth:`ray_spans`)."""
+        ro, rd = o[r], d[r]
+        # circles: |ro + t·rd − c|² = R²
+        c = self.circle[k]
+        oc = ro - c[:, :2]
+        half_b = np.sum(oc * rd, axis=1)
+        disc = half_b**2 - (np.sum(oc * oc, axis=1) - c[:, 2] ** 2)
+        root = np.sqrt(np.maximum(disc, 0.0))
+        c_in = np.where(disc >= 0, -half_b - root, np.inf)
+        c_out = np.where(disc >= 0, -half_b + root, -np.inf)
+        # polygons: outward normal n of each edge; inside where n·(p − a) ≤ 0, i.e.
+        # t·(n·d) ≤ n·(a − o).
+        a, n = self.verts[k], self.normals[k]
+        num = np.sum(n * (a - ro[:, None, :]), axis=-1)
+        den = np.sum(n * rd[:, None, :], axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = num / den
+        entering = den < 0
+        leaving = den > 0
+        p_in = np.max(np.where(entering, ratio, -np.inf), axis=1)
+        p_out = np.min(np.where(leaving, ratio, np.inf), axis=1)
+        parallel_out = np.any((den == 0) & (num < 0), axis=1)
+        p_in = np.where(parallel_out, np.inf, p_in)
+        circ = self.is_circle[k]
+        t_in = np.where(circ, c_in, p_in)
+        t_out = np.where(circ, c_out, p_out)
+        keep = (t_in <= t_out) & (t_out >= 0.0) & (t_in <= L[r])
+        return r[keep], k[keep], t_in[keep], t_out[keep]

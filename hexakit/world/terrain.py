@@ -78,7 +78,8 @@ class FlatGround:
 
     def height_at(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """Zeros of the broadcast shape of ``x`` and ``y`` (m)."""
-        return np.zeros(np.broadcast_shapes(np.shape(x), np.shape(y)))
+        sx, sy = np.shape(x), np.shape(y)
+        return np.zeros(sx if sx == sy else np.broadcast_shapes(sx, sy))
 
 
 @dataclass(frozen=True)

@@ -87,6 +87,10 @@ RAY_STEP_M = 0.01
 then the crossing is refined by bisection to well under a millimetre; terrain detail
 finer than this may be stepped over (heightmap cells are at least 5 mm)."""
 _BISECTIONS = 30
+CLEARANCE_FIRST_M = 0.1
+"""The clearance search starts this far (m) beyond the last answer's nearest shape."""
+CLEARANCE_WIDEN = 4.0
+"""When nothing is within the search radius, it grows by this factor (up to the maximum)."""
 
 
 def robot_radius(geometry: HexapodGeometry, stride_margin_m: float = 0.02) -> float:
@@ -221,6 +225,8 @@ class World:
             tuple(range(len(self.obstacles))) + (ARENA_WALL,) * len(walls),
         )
         self._blocking = np.ones(len(self.obstacles), dtype=bool)
+        self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
+        """Where :meth:`clearance` starts searching (m from the body centre): a hint only."""
         self.band: tuple[float, float] = (0.0, math.inf)
 
         mass = geometry.body_mass_kg
@@ -356,14 +362,19 @@ class World:
         On flat ground: ``z_min == 0`` and ``height <= STANDABLE_MAX_M``. ``x`` and ``y``
         broadcast; the result has their shape.
         """
-        xa, ya = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
-        shape = xa.shape
-        fx, fy = xa.reshape(-1), ya.reshape(-1)
-        z = np.asarray(self.terrain.height_at(fx, fy), dtype=np.float64).reshape(-1).copy()
-        pts, obs = self._prisms.containing(fx, fy)
-        ok = self._standable(pts, obs, z)
-        np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
-        return np.asarray(z.reshape(shape))
+        xa, ya = np.asarray(x, np.float64), np.asarray(y, np.float64)
+        if xa.shape != ya.shape:
+            xa, ya = np.broadcast_arrays(xa, ya)
+        return self._ground_height(xa.reshape(-1), ya.reshape(-1)).reshape(xa.shape)
+
+    def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        """:meth:`ground_height` of flat float arrays ``x``, ``y`` ``(n,)`` (m), unchecked."""
+        z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
+        pts, obs = self._prisms.containing(x, y)
+        if len(pts):
+            ok = self._standable(pts, obs, z)
+            np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
+        return z
 
     def foot_blocked(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Where a foot may not be: ``points`` ``(..., 3)`` world frame, m → ``(...)`` bool.
@@ -395,10 +406,33 @@ class World:
         """Distance (m) from the robot's circle to the nearest obstacle it can hit now
         (one overlapping the band, or a wall; negative: overlap).
 
-        ``inf`` when nothing is within ``max_distance`` of the circle.
+        ``inf`` when nothing is within ``max_distance`` (m) of the circle.
+
+        pymunk's nearest-shape query looks at every shape whose bounding box is within
+        its search radius, so this searches only as far as it must: first a little beyond
+        the last answer (the robot moves millimetres per tick), then four times as far,
+        and so on up to ``max_distance``. The nearest shape within a smaller radius is
+        the nearest of all, so the answer is exactly that of one search to
+        ``max_distance`` (:meth:`clearance_reference`).
         """
-        flt = pymunk.ShapeFilter(mask=BLOCKING_CATEGORY)
-        hit = self.space.point_query_nearest(self.body.position, max_distance + self.radius, flt)
+        reach = max_distance + self.radius  # from the circle's centre
+        position = self.body.position
+        radius = min(self._clearance_search_m, reach)
+        while True:
+            hit = self.space.point_query_nearest(position, radius, _BLOCKING_FILTER)
+            if hit is not None or radius >= reach:
+                break
+            radius = min(CLEARANCE_WIDEN * radius, reach)
+        if hit is None:
+            self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
+            return math.inf
+        self._clearance_search_m = max(float(hit.distance), 0.0) + CLEARANCE_FIRST_M
+        return float(hit.distance) - self.radius
+
+    def clearance_reference(self, max_distance: float = 5.0) -> float:
+        """:meth:`clearance` by one pymunk search to ``max_distance`` (m): the definition."""
+        reach = max_distance + self.radius
+        hit = self.space.point_query_nearest(self.body.position, reach, _BLOCKING_FILTER)
         return math.inf if hit is None else float(hit.distance) - self.radius
 
     def raycast(
@@ -596,6 +630,8 @@ class World:
         return out
 
 
+_BLOCKING_FILTER = pymunk.ShapeFilter(mask=BLOCKING_CATEGORY)
+"""What the clearance measures to: the shapes the robot's circle can hit now."""
 _RAY_FILTER = pymunk.ShapeFilter(mask=OBSTACLE_CATEGORY)
 """What a sensor's ray may meet: every obstacle and wall, whatever the robot's band."""
 
