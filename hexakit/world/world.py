@@ -486,56 +486,51 @@ class World:
         """
         start = np.asarray(start, dtype=np.float64).reshape(-1, 3)
         n = len(start)
-        bearing = np.broadcast_to(np.asarray(bearing, np.float64), (n,))
-        tilt = np.broadcast_to(np.asarray(tilt, np.float64), (n,))
-        length = np.broadcast_to(np.asarray(length, np.float64), (n,))
+        bearing, tilt, length = (_per_ray(v, n) for v in (bearing, tilt, length))
         if not (np.abs(tilt) < 0.5 * math.pi).all():
             raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
-        cos_t, sin_t = np.cos(tilt), np.sin(tilt)
-        slope = sin_t / cos_t  # height lost per metre of horizontal travel
+        return self._raycast_many(start, bearing, tilt, length)
+
+    def _raycast_many(
+        self, start: FloatArray, bearing: FloatArray, tilt: FloatArray, length: FloatArray
+    ) -> RayHits:
+        """:meth:`raycast_many` of checked arrays: ``start`` ``(n, 3)``, the others ``(n,)``
+        float arrays (m, rad, world frame), |tilt| < 90°."""
+        n = len(start)
+        cos_t = np.cos(tilt)
+        slope = np.sin(tilt) / cos_t  # height lost per metre of horizontal travel
         reach = length * cos_t  # horizontal length of each ray
-        direction = np.stack([np.cos(bearing), np.sin(bearing)], axis=-1)
+        direction = np.empty((n, 2))  # unit vectors in the plane
+        np.cos(bearing, out=direction[:, 0])
+        np.sin(bearing, out=direction[:, 1])
         z0 = start[:, 2]
         best = np.full(n, np.inf)  # horizontal distance of the nearest hit
         what = np.full(n, NOTHING, dtype=np.intp)
-        hit_xy = np.full((n, 2), np.nan)
+        hit_xy = None  # where pymunk found the hit (level rays), else NaN
 
-        exact = self._level_rays(start, bearing, tilt, length, best, what, hit_xy)
-        if not len(exact):  # every ray answered by pymunk: level, over flat ground
-            met = np.isfinite(best)
-            distance = np.where(met, best, length)
-            point = np.column_stack([hit_xy, np.where(met, z0, np.nan)])
-            return RayHits(distance, point, what)
+        level = isinstance(self.terrain, FlatGround) and bool((tilt == 0.0).any())
+        exact: NDArray[np.intp] | slice = slice(None)  # the rays to solve with numpy
+        if level:
+            hit_xy = np.full((n, 2), np.nan)
+            exact = self._level_rays(start, bearing, tilt, length, best, what, hit_xy)
+            if not len(exact):  # every ray answered by pymunk: level, over flat ground
+                met = np.isfinite(best)
+                distance = np.where(met, best, length)
+                point = np.column_stack([hit_xy, np.where(met, z0, np.nan)])
+                return RayHits(distance, point, what)
         r, k, t_in, t_out = self._ray_prisms.ray_spans(
             start[exact, :2], direction[exact], reach[exact]
         )
-        r = exact[r]  # back to the indices of all rays
+        if level:
+            r = np.asarray(exact)[r]  # back to the indices of all rays
         if len(r):
-            p = self._ray_prisms
-            zr, sl = z0[r], slope[r]
-            lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
-            flat = sl == 0.0
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t_top = (zr - p.top[k]) / sl  # where the ray's height is the top
-                t_bottom = (zr - p.z_min[k]) / sl  # where it is the bottom
-            z_lo = np.where(flat, -np.inf, np.minimum(t_top, t_bottom))
-            z_hi = np.where(flat, np.inf, np.maximum(t_top, t_bottom))
-            level_inside = (p.z_min[k] <= zr) & (zr < p.top[k])
-            lo = np.maximum(lo, z_lo)
-            hi = np.minimum(hi, z_hi)
-            hit = (lo <= hi) & (~flat | level_inside)
-            r, k, lo = r[hit], k[hit], lo[hit]
-            order = np.lexsort((lo, r))  # by ray, nearest first
-            r, k, lo = r[order], k[order], lo[order]
-            first = np.ones(len(r), dtype=bool)
-            first[1:] = r[1:] != r[:-1]
-            best[r[first]] = lo[first]
-            what[r[first]] = p.labels[k[first]]
+            self._nearest_crossing(r, k, t_in, t_out, z0, slope, reach, best, what)
 
-        t_ground = np.full(n, np.inf)
-        t_ground[exact] = self._ground_along(
-            start[exact], direction[exact], slope[exact], reach[exact]
-        )
+        t_ground = self._ground_along(start[exact], direction[exact], slope[exact], reach[exact])
+        if level:
+            t_all = np.full(n, np.inf)
+            t_all[exact] = t_ground
+            t_ground = t_all
         ground = t_ground < best
         best = np.where(ground, t_ground, best)
         what = np.where(ground, GROUND, what)
@@ -543,9 +538,56 @@ class World:
         met = np.isfinite(best)
         t = np.where(met, best, 0.0)
         distance = np.where(met, t / cos_t, length)
-        xy = np.where(np.isnan(hit_xy), start[:, :2] + direction * t[:, None], hit_xy)
+        xy = start[:, :2] + direction * t[:, None]
+        if hit_xy is not None:
+            xy = np.where(np.isnan(hit_xy), xy, hit_xy)
         point = np.where(met[:, None], np.column_stack([xy, z0 - t * slope]), np.nan)
         return RayHits(distance, point, what)
+
+    def _nearest_crossing(
+        self,
+        r: NDArray[np.intp],
+        k: NDArray[np.intp],
+        t_in: FloatArray,
+        t_out: FloatArray,
+        z0: FloatArray,
+        slope: FloatArray,
+        reach: FloatArray,
+        best: FloatArray,
+        what: NDArray[np.intp],
+    ) -> None:
+        """The first obstacle each ray meets in 3D, from where its line crosses footprints.
+
+        Pair (r, k) crosses footprint k over horizontal distances [t_in, t_out] (m); the
+        ray is inside the obstacle's z-range [z_min, height] over another interval (its
+        height z0 − t·slope); the ray meets the obstacle at the start of the overlap of the
+        two within [0, reach]. The nearest per ray is written into ``best`` (m, horizontal)
+        and ``what`` (the obstacle's label) where it is nearer than what they hold."""
+        p = self._ray_prisms
+        zr, sl = z0[r], slope[r]
+        top, bottom = p.top[k], p.z_min[k]
+        lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
+        flat = sl == 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_top = (zr - top) / sl  # where the ray's height is the top
+            t_bottom = (zr - bottom) / sl  # where it is the bottom
+        if flat.any():
+            z_lo = np.where(flat, -np.inf, np.minimum(t_top, t_bottom))
+            z_hi = np.where(flat, np.inf, np.maximum(t_top, t_bottom))
+            level_inside = (bottom <= zr) & (zr < top)
+            lo = np.maximum(lo, z_lo)
+            hi = np.minimum(hi, z_hi)
+            hit = (lo <= hi) & (~flat | level_inside)
+        else:
+            lo = np.maximum(lo, np.minimum(t_top, t_bottom))
+            hit = lo <= np.minimum(hi, np.maximum(t_top, t_bottom))
+        r, k, lo = r[hit], k[hit], lo[hit]
+        order = np.lexsort((lo, r))  # by ray, nearest first
+        r, k, lo = r[order], k[order], lo[order]
+        first = np.ones(len(r), dtype=bool)
+        first[1:] = r[1:] != r[:-1]
+        best[r[first]] = lo[first]
+        what[r[first]] = p.labels[k[first]]
 
     def _level_rays(
         self,
@@ -640,6 +682,12 @@ _OBSTACLE_FILTER = {
     False: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY),
 }
 """An obstacle shape's filter while it overlaps the robot's band (True) and while not."""
+
+
+def _per_ray(values: ArrayLike, n: int) -> FloatArray:
+    """``values`` as a float array ``(n,)`` (one per ray), broadcast when it is not one."""
+    a = np.asarray(values, dtype=np.float64)
+    return a if a.shape == (n,) else np.broadcast_to(a, (n,))
 
 
 def _shape_for(ob: Obstacle, static: pymunk.Body) -> pymunk.Shape:
