@@ -513,8 +513,8 @@ class Prisms:
         a, n = self.verts[k], self.normals[k]
         num = np.sum(n * (a - ro[:, None, :]), axis=-1)
         den = np.sum(n * rd[:, None, :], axis=-1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = num / den
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            ratio = num / den  # ±inf, NaN where den is 0 or tiny: masked below
         entering = den < 0
         leaving = den > 0
         p_in = np.max(np.where(entering, ratio, -np.inf), axis=1)

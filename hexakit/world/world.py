@@ -568,7 +568,7 @@ class World:
         top, bottom = p.top[k], p.z_min[k]
         lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
         flat = sl == 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t_top = (zr - top) / sl  # where the ray's height is the top
             t_bottom = (zr - bottom) / sl  # where it is the bottom
         if flat.any():
@@ -642,7 +642,7 @@ class World:
         """Horizontal distance along each ray to where it meets the terrain (inf: never)."""
         z0 = start[:, 2]
         if isinstance(self.terrain, FlatGround):
-            with np.errstate(divide="ignore", invalid="ignore"):
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 t = np.where(z0 <= 0.0, 0.0, np.where(slope > 0, z0 / slope, np.inf))
             return np.where(t <= reach, t, np.inf)
         steps = math.ceil(float(reach.max(initial=0.0)) / RAY_STEP_M) + 1
