@@ -279,9 +279,12 @@ class BoxGrid:
         qx1, qy1 = hi
         if not (qx0 <= self.x1 and qx1 >= self.x0 and qy0 <= self.y1 and qy1 >= self.y0):
             return np.zeros(0, np.intp)  # beyond every box (or NaN)
-        c = self.column(np.array([qx0, qx1]))
-        r = self.row(np.array([qy0, qy1]))
-        c0, c1, r0, r1 = int(c[0]), int(c[1]), int(r[0]), int(r[1])
+        # The columns and rows of the corners, as :meth:`column` and :meth:`row` give them.
+        inv, last_x, last_y = self.inv_cell, self.nx + 1.0, self.ny + 1.0
+        c0 = int(min(max(qx0 * inv + self.off_x, 0.0), last_x))
+        c1 = int(min(max(qx1 * inv + self.off_x, 0.0), last_x))
+        r0 = int(min(max(qy0 * inv + self.off_y, 0.0), last_y))
+        r1 = int(min(max(qy1 * inv + self.off_y, 0.0), last_y))
         if (c1 - c0 + 1) * (r1 - r0 + 1) > self.count:  # a big query: test every box
             return boxes_meeting(self.bbox, lo, hi)
         found: set[int] = set()
@@ -419,7 +422,7 @@ class Prisms:
         in_circle = np.hypot(qx - c[:, 0], qy - c[:, 1]) <= c[:, 2]
         a, e = self.verts[o], self.edges[o]
         cross = e[..., 0] * (qy[:, None] - a[..., 1]) - e[..., 1] * (qx[:, None] - a[..., 0])
-        in_poly = np.all(cross >= 0.0, axis=1)
+        in_poly = (cross >= 0.0).all(axis=1)
         keep = np.where(self.is_circle[o], in_circle, in_poly)
         return p[keep], o[keep]
 
@@ -445,8 +448,9 @@ class Prisms:
             return self._spans(
                 np.zeros(0, np.intp), np.zeros(0, np.intp), origin, direction, length
             )
-        x_lo, y_lo = np.fmin.reduce(lo, axis=0).tolist()  # fmin, fmax: a NaN ray aside
-        x_hi, y_hi = np.fmax.reduce(hi, axis=0).tolist()
+        fmin, fmax = np.fmin.reduce, np.fmax.reduce  # (they leave a NaN ray aside)
+        x_lo, y_lo = float(fmin(lo[:, 0])), float(fmin(lo[:, 1]))
+        x_hi, y_hi = float(fmax(hi[:, 0])), float(fmax(hi[:, 1]))
         near = self.grid.meeting((x_lo, y_lo), (x_hi, y_hi))
         b = self.bbox[near]
         meet = (
@@ -500,29 +504,38 @@ class Prisms:
         polygons by Cyrus–Beck clipping against each edge, circles by the quadratic;
         returns (r, k, t_in, t_out) of those kept (``o``, ``d``, ``L``: see :meth:`ray_spans`)."""
         ro, rd = o[r], d[r]
-        # circles: |ro + t·rd − c|² = R²
-        c = self.circle[k]
-        oc = ro - c[:, :2]
-        half_b = np.sum(oc * rd, axis=1)
-        disc = half_b**2 - (np.sum(oc * oc, axis=1) - c[:, 2] ** 2)
-        root = np.sqrt(np.maximum(disc, 0.0))
-        c_in = np.where(disc >= 0, -half_b - root, np.inf)
-        c_out = np.where(disc >= 0, -half_b + root, -np.inf)
-        # polygons: outward normal n of each edge; inside where n·(p − a) ≤ 0, i.e.
-        # t·(n·d) ≤ n·(a − o).
-        a, n = self.verts[k], self.normals[k]
-        num = np.sum(n * (a - ro[:, None, :]), axis=-1)
-        den = np.sum(n * rd[:, None, :], axis=-1)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            ratio = num / den  # ±inf, NaN where den is 0 or tiny: masked below
-        entering = den < 0
-        leaving = den > 0
-        p_in = np.max(np.where(entering, ratio, -np.inf), axis=1)
-        p_out = np.min(np.where(leaving, ratio, np.inf), axis=1)
-        parallel_out = np.any((den == 0) & (num < 0), axis=1)
-        p_in = np.where(parallel_out, np.inf, p_in)
         circ = self.is_circle[k]
-        t_in = np.where(circ, c_in, p_in)
-        t_out = np.where(circ, c_out, p_out)
+        any_circle = bool(circ.any())
+        if any_circle:  # circles: |ro + t·rd − c|² = R²
+            c = self.circle[k]
+            oc = ro - c[:, :2]
+            # (the dot products written out: the same sums as np.sum, fewer calls)
+            half_b = oc[:, 0] * rd[:, 0] + oc[:, 1] * rd[:, 1]
+            disc = half_b**2 - ((oc[:, 0] * oc[:, 0] + oc[:, 1] * oc[:, 1]) - c[:, 2] ** 2)
+            root = np.sqrt(np.maximum(disc, 0.0))
+            c_in = np.where(disc >= 0, -half_b - root, np.inf)
+            c_out = np.where(disc >= 0, -half_b + root, -np.inf)
+            if circ.all():
+                t_in, t_out = c_in, c_out
+        if not any_circle or not circ.all():
+            # polygons: outward normal n of each edge; inside where n·(p − a) ≤ 0, i.e.
+            # t·(n·d) ≤ n·(a − o).
+            a, n = self.verts[k], self.normals[k]
+            nx, ny = n[..., 0], n[..., 1]
+            num = nx * (a[..., 0] - ro[:, None, 0]) + ny * (a[..., 1] - ro[:, None, 1])
+            den = nx * rd[:, None, 0] + ny * rd[:, None, 1]
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                ratio = num / den  # ±inf, NaN where den is 0 or tiny: masked below
+            entering = den < 0
+            leaving = den > 0
+            p_in = np.where(entering, ratio, -np.inf).max(axis=1)
+            p_out = np.where(leaving, ratio, np.inf).min(axis=1)
+            parallel_out = ((den == 0) & (num < 0)).any(axis=1)
+            p_in = np.where(parallel_out, np.inf, p_in)
+            if any_circle:
+                t_in = np.where(circ, c_in, p_in)
+                t_out = np.where(circ, c_out, p_out)
+            else:
+                t_in, t_out = p_in, p_out
         keep = (t_in <= t_out) & (t_out >= 0.0) & (t_in <= L[r])
         return r[keep], k[keep], t_in[keep], t_out[keep]

@@ -369,7 +369,10 @@ class World:
 
     def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """:meth:`ground_height` of flat float arrays ``x``, ``y`` ``(n,)`` (m), unchecked."""
-        z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
+        if isinstance(self.terrain, FlatGround):
+            z = np.zeros(len(x))
+        else:
+            z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
         pts, obs = self._prisms.containing(x, y)
         if len(pts):
             ok = self._standable(pts, obs, z)
