@@ -25,7 +25,10 @@ ground, the datum of the terrain and of every obstacle's ``z_min`` and ``height`
 - **The ground** is the terrain (:mod:`~hexakit.world.terrain`) raised by every obstacle
   low enough to stand on (:data:`STANDABLE_MAX_M`): :meth:`World.ground_height`. What a
   foot may not enter is :meth:`World.foot_blocked`. Both are numpy over the obstacles'
-  footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries.
+  footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries, and look
+  only at the obstacles near the points (a grid of their bounding boxes,
+  :class:`~hexakit.world.obstacles.BoxGrid`), so their cost does not grow with the
+  number of obstacles in the scene.
 - **The body** occupies a band of heights, world z (:meth:`World.set_robot_band`: the
   body box and the upper legs, as the kinematics put them). Each obstacle's pymunk shape
   carries the category bit :data:`BLOCKING_CATEGORY` while its z-range [z_min, height]
