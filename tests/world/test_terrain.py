@@ -22,6 +22,8 @@ def test_no_terrain_table_is_flat_ground() -> None:
     assert isinstance(sc.terrain, FlatGround)
     assert sc.terrain.height_at(np.ones((2, 3)), 0.0).shape == (2, 3)
     assert not sc.terrain.height_at([1.0, 5.0], [2.0, -3.0]).any()
+    assert sc.terrain.height_at(0.0, np.ones(4)).shape == (4,)  # y broadcasts against x
+    assert sc.terrain.height_at(1.0, 2.0).shape == ()
 
 
 def test_heightmap_hits_its_samples_and_is_zero_outside() -> None:
