@@ -148,8 +148,9 @@ class BoxGrid:
 
     A coordinate's column is ``trunc(clip(x·(1/cell) + (1 − x0/cell), 0, n + 1))``, a
     non-decreasing function of x (every step is rounded the same way), so a point inside a
-    box always falls in one of the cells the box is listed in. Columns 0 and n + 1 (rows
-    likewise) are an empty border where every coordinate beyond the boxes falls (NaN too).
+    box always falls in one of the cells the box is listed in (the grid is built with the
+    very same function). Coordinates well beyond the boxes, and NaN, fall in columns 0
+    and n + 1 (rows likewise), a border that lists no box (but for rounding at the edge).
 
     Parameters
     ----------

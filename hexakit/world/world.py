@@ -422,13 +422,15 @@ class World:
         ``max_distance`` (:meth:`clearance_reference`).
         """
         reach = max_distance + self.radius  # from the circle's centre
-        position = self.body.position
-        radius = min(self._clearance_search_m, reach)
-        while True:
-            hit = self.space.point_query_nearest(position, radius, _BLOCKING_FILTER)
-            if hit is not None or radius >= reach:
+        position, query = self.body.position, self.space.point_query_nearest
+        radius, hit = self._clearance_search_m, None
+        while radius < reach:
+            hit = query(position, radius, _BLOCKING_FILTER)
+            if hit is not None:
                 break
-            radius = min(CLEARANCE_WIDEN * radius, reach)
+            radius *= CLEARANCE_WIDEN
+        if hit is None:  # nothing nearer: the full search
+            hit = query(position, reach, _BLOCKING_FILTER)
         if hit is None:
             self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
             return math.inf
