@@ -25,7 +25,10 @@ ground, the datum of the terrain and of every obstacle's ``z_min`` and ``height`
 - **The ground** is the terrain (:mod:`~hexakit.world.terrain`) raised by every obstacle
   low enough to stand on (:data:`STANDABLE_MAX_M`): :meth:`World.ground_height`. What a
   foot may not enter is :meth:`World.foot_blocked`. Both are numpy over the obstacles'
-  footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries.
+  footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries, and look
+  only at the obstacles near the points (a grid of their bounding boxes,
+  :class:`~hexakit.world.obstacles.BoxGrid`), so their cost does not grow with the
+  number of obstacles in the scene.
 - **The body** occupies a band of heights, world z (:meth:`World.set_robot_band`: the
   body box and the upper legs, as the kinematics put them). Each obstacle's pymunk shape
   carries the category bit :data:`BLOCKING_CATEGORY` while its z-range [z_min, height]
@@ -87,6 +90,10 @@ RAY_STEP_M = 0.01
 then the crossing is refined by bisection to well under a millimetre; terrain detail
 finer than this may be stepped over (heightmap cells are at least 5 mm)."""
 _BISECTIONS = 30
+CLEARANCE_FIRST_M = 0.1
+"""The clearance search starts this far (m) beyond the last answer's nearest shape."""
+CLEARANCE_WIDEN = 4.0
+"""When nothing is within the search radius, it grows by this factor (up to the maximum)."""
 
 
 def robot_radius(geometry: HexapodGeometry, stride_margin_m: float = 0.02) -> float:
@@ -221,6 +228,8 @@ class World:
             tuple(range(len(self.obstacles))) + (ARENA_WALL,) * len(walls),
         )
         self._blocking = np.ones(len(self.obstacles), dtype=bool)
+        self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
+        """Where :meth:`clearance` starts searching (m from the body centre): a hint only."""
         self.band: tuple[float, float] = (0.0, math.inf)
 
         mass = geometry.body_mass_kg
@@ -356,14 +365,22 @@ class World:
         On flat ground: ``z_min == 0`` and ``height <= STANDABLE_MAX_M``. ``x`` and ``y``
         broadcast; the result has their shape.
         """
-        xa, ya = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
-        shape = xa.shape
-        fx, fy = xa.reshape(-1), ya.reshape(-1)
-        z = np.asarray(self.terrain.height_at(fx, fy), dtype=np.float64).reshape(-1).copy()
-        pts, obs = self._prisms.containing(fx, fy)
-        ok = self._standable(pts, obs, z)
-        np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
-        return np.asarray(z.reshape(shape))
+        xa, ya = np.asarray(x, np.float64), np.asarray(y, np.float64)
+        if xa.shape != ya.shape:
+            xa, ya = np.broadcast_arrays(xa, ya)
+        return self._ground_height(xa.reshape(-1), ya.reshape(-1)).reshape(xa.shape)
+
+    def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        """:meth:`ground_height` of flat float arrays ``x``, ``y`` ``(n,)`` (m), unchecked."""
+        if isinstance(self.terrain, FlatGround):
+            z = np.zeros(len(x))
+        else:
+            z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
+        pts, obs = self._prisms.containing(x, y)
+        if len(pts):
+            ok = self._standable(pts, obs, z)
+            np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
+        return z
 
     def foot_blocked(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Where a foot may not be: ``points`` ``(..., 3)`` world frame, m → ``(...)`` bool.
@@ -395,10 +412,35 @@ class World:
         """Distance (m) from the robot's circle to the nearest obstacle it can hit now
         (one overlapping the band, or a wall; negative: overlap).
 
-        ``inf`` when nothing is within ``max_distance`` of the circle.
+        ``inf`` when nothing is within ``max_distance`` (m) of the circle.
+
+        pymunk's nearest-shape query looks at every shape whose bounding box is within
+        its search radius, so this searches only as far as it must: first a little beyond
+        the last answer (the robot moves millimetres per tick), then four times as far,
+        and so on up to ``max_distance``. The nearest shape within a smaller radius is
+        the nearest of all, so the answer is exactly that of one search to
+        ``max_distance`` (:meth:`clearance_reference`).
         """
-        flt = pymunk.ShapeFilter(mask=BLOCKING_CATEGORY)
-        hit = self.space.point_query_nearest(self.body.position, max_distance + self.radius, flt)
+        reach = max_distance + self.radius  # from the circle's centre
+        position, query = self.body.position, self.space.point_query_nearest
+        radius, hit = self._clearance_search_m, None
+        while radius < reach:
+            hit = query(position, radius, _BLOCKING_FILTER)
+            if hit is not None:
+                break
+            radius *= CLEARANCE_WIDEN
+        if hit is None:  # nothing nearer: the full search
+            hit = query(position, reach, _BLOCKING_FILTER)
+        if hit is None:
+            self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
+            return math.inf
+        self._clearance_search_m = max(float(hit.distance), 0.0) + CLEARANCE_FIRST_M
+        return float(hit.distance) - self.radius
+
+    def clearance_reference(self, max_distance: float = 5.0) -> float:
+        """:meth:`clearance` by one pymunk search to ``max_distance`` (m): the definition."""
+        reach = max_distance + self.radius
+        hit = self.space.point_query_nearest(self.body.position, reach, _BLOCKING_FILTER)
         return math.inf if hit is None else float(hit.distance) - self.radius
 
     def raycast(
@@ -452,56 +494,51 @@ class World:
         """
         start = np.asarray(start, dtype=np.float64).reshape(-1, 3)
         n = len(start)
-        bearing = np.broadcast_to(np.asarray(bearing, np.float64), (n,))
-        tilt = np.broadcast_to(np.asarray(tilt, np.float64), (n,))
-        length = np.broadcast_to(np.asarray(length, np.float64), (n,))
+        bearing, tilt, length = (_per_ray(v, n) for v in (bearing, tilt, length))
         if not (np.abs(tilt) < 0.5 * math.pi).all():
             raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
-        cos_t, sin_t = np.cos(tilt), np.sin(tilt)
-        slope = sin_t / cos_t  # height lost per metre of horizontal travel
+        return self._raycast_many(start, bearing, tilt, length)
+
+    def _raycast_many(
+        self, start: FloatArray, bearing: FloatArray, tilt: FloatArray, length: FloatArray
+    ) -> RayHits:
+        """:meth:`raycast_many` of checked arrays: ``start`` ``(n, 3)``, the others ``(n,)``
+        float arrays (m, rad, world frame), |tilt| < 90°."""
+        n = len(start)
+        cos_t = np.cos(tilt)
+        slope = np.sin(tilt) / cos_t  # height lost per metre of horizontal travel
         reach = length * cos_t  # horizontal length of each ray
-        direction = np.stack([np.cos(bearing), np.sin(bearing)], axis=-1)
+        direction = np.empty((n, 2))  # unit vectors in the plane
+        np.cos(bearing, out=direction[:, 0])
+        np.sin(bearing, out=direction[:, 1])
         z0 = start[:, 2]
         best = np.full(n, np.inf)  # horizontal distance of the nearest hit
         what = np.full(n, NOTHING, dtype=np.intp)
-        hit_xy = np.full((n, 2), np.nan)
+        hit_xy = None  # where pymunk found the hit (level rays), else NaN
 
-        exact = self._level_rays(start, bearing, tilt, length, best, what, hit_xy)
-        if not len(exact):  # every ray answered by pymunk: level, over flat ground
-            met = np.isfinite(best)
-            distance = np.where(met, best, length)
-            point = np.column_stack([hit_xy, np.where(met, z0, np.nan)])
-            return RayHits(distance, point, what)
+        level = isinstance(self.terrain, FlatGround) and bool((tilt == 0.0).any())
+        exact: NDArray[np.intp] | slice = slice(None)  # the rays to solve with numpy
+        if level:
+            hit_xy = np.full((n, 2), np.nan)
+            exact = self._level_rays(start, bearing, tilt, length, best, what, hit_xy)
+            if not len(exact):  # every ray answered by pymunk: level, over flat ground
+                met = np.isfinite(best)
+                distance = np.where(met, best, length)
+                point = np.column_stack([hit_xy, np.where(met, z0, np.nan)])
+                return RayHits(distance, point, what)
         r, k, t_in, t_out = self._ray_prisms.ray_spans(
             start[exact, :2], direction[exact], reach[exact]
         )
-        r = exact[r]  # back to the indices of all rays
+        if level:
+            r = np.asarray(exact)[r]  # back to the indices of all rays
         if len(r):
-            p = self._ray_prisms
-            zr, sl = z0[r], slope[r]
-            lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
-            flat = sl == 0.0
-            with np.errstate(divide="ignore", invalid="ignore"):
-                t_top = (zr - p.top[k]) / sl  # where the ray's height is the top
-                t_bottom = (zr - p.z_min[k]) / sl  # where it is the bottom
-            z_lo = np.where(flat, -np.inf, np.minimum(t_top, t_bottom))
-            z_hi = np.where(flat, np.inf, np.maximum(t_top, t_bottom))
-            level_inside = (p.z_min[k] <= zr) & (zr < p.top[k])
-            lo = np.maximum(lo, z_lo)
-            hi = np.minimum(hi, z_hi)
-            hit = (lo <= hi) & (~flat | level_inside)
-            r, k, lo = r[hit], k[hit], lo[hit]
-            order = np.lexsort((lo, r))  # by ray, nearest first
-            r, k, lo = r[order], k[order], lo[order]
-            first = np.ones(len(r), dtype=bool)
-            first[1:] = r[1:] != r[:-1]
-            best[r[first]] = lo[first]
-            what[r[first]] = p.labels[k[first]]
+            self._nearest_crossing(r, k, t_in, t_out, z0, slope, reach, best, what)
 
-        t_ground = np.full(n, np.inf)
-        t_ground[exact] = self._ground_along(
-            start[exact], direction[exact], slope[exact], reach[exact]
-        )
+        t_ground = self._ground_along(start[exact], direction[exact], slope[exact], reach[exact])
+        if level:
+            t_all = np.full(n, np.inf)
+            t_all[exact] = t_ground
+            t_ground = t_all
         ground = t_ground < best
         best = np.where(ground, t_ground, best)
         what = np.where(ground, GROUND, what)
@@ -509,9 +546,56 @@ class World:
         met = np.isfinite(best)
         t = np.where(met, best, 0.0)
         distance = np.where(met, t / cos_t, length)
-        xy = np.where(np.isnan(hit_xy), start[:, :2] + direction * t[:, None], hit_xy)
+        xy = start[:, :2] + direction * t[:, None]
+        if hit_xy is not None:
+            xy = np.where(np.isnan(hit_xy), xy, hit_xy)
         point = np.where(met[:, None], np.column_stack([xy, z0 - t * slope]), np.nan)
         return RayHits(distance, point, what)
+
+    def _nearest_crossing(
+        self,
+        r: NDArray[np.intp],
+        k: NDArray[np.intp],
+        t_in: FloatArray,
+        t_out: FloatArray,
+        z0: FloatArray,
+        slope: FloatArray,
+        reach: FloatArray,
+        best: FloatArray,
+        what: NDArray[np.intp],
+    ) -> None:
+        """The first obstacle each ray meets in 3D, from where its line crosses footprints.
+
+        Pair (r, k) crosses footprint k over horizontal distances [t_in, t_out] (m); the
+        ray is inside the obstacle's z-range [z_min, height] over another interval (its
+        height z0 − t·slope); the ray meets the obstacle at the start of the overlap of the
+        two within [0, reach]. The nearest per ray is written into ``best`` (m, horizontal)
+        and ``what`` (the obstacle's label) where it is nearer than what they hold."""
+        p = self._ray_prisms
+        zr, sl = z0[r], slope[r]
+        top, bottom = p.top[k], p.z_min[k]
+        lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
+        flat = sl == 0.0
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            t_top = (zr - top) / sl  # where the ray's height is the top
+            t_bottom = (zr - bottom) / sl  # where it is the bottom
+        if flat.any():
+            z_lo = np.where(flat, -np.inf, np.minimum(t_top, t_bottom))
+            z_hi = np.where(flat, np.inf, np.maximum(t_top, t_bottom))
+            level_inside = (bottom <= zr) & (zr < top)
+            lo = np.maximum(lo, z_lo)
+            hi = np.minimum(hi, z_hi)
+            hit = (lo <= hi) & (~flat | level_inside)
+        else:
+            lo = np.maximum(lo, np.minimum(t_top, t_bottom))
+            hit = lo <= np.minimum(hi, np.maximum(t_top, t_bottom))
+        r, k, lo = r[hit], k[hit], lo[hit]
+        order = np.lexsort((lo, r))  # by ray, nearest first
+        r, k, lo = r[order], k[order], lo[order]
+        first = np.ones(len(r), dtype=bool)
+        first[1:] = r[1:] != r[:-1]
+        best[r[first]] = lo[first]
+        what[r[first]] = p.labels[k[first]]
 
     def _level_rays(
         self,
@@ -566,7 +650,7 @@ class World:
         """Horizontal distance along each ray to where it meets the terrain (inf: never)."""
         z0 = start[:, 2]
         if isinstance(self.terrain, FlatGround):
-            with np.errstate(divide="ignore", invalid="ignore"):
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 t = np.where(z0 <= 0.0, 0.0, np.where(slope > 0, z0 / slope, np.inf))
             return np.where(t <= reach, t, np.inf)
         steps = math.ceil(float(reach.max(initial=0.0)) / RAY_STEP_M) + 1
@@ -596,6 +680,8 @@ class World:
         return out
 
 
+_BLOCKING_FILTER = pymunk.ShapeFilter(mask=BLOCKING_CATEGORY)
+"""What the clearance measures to: the shapes the robot's circle can hit now."""
 _RAY_FILTER = pymunk.ShapeFilter(mask=OBSTACLE_CATEGORY)
 """What a sensor's ray may meet: every obstacle and wall, whatever the robot's band."""
 
@@ -604,6 +690,12 @@ _OBSTACLE_FILTER = {
     False: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY),
 }
 """An obstacle shape's filter while it overlaps the robot's band (True) and while not."""
+
+
+def _per_ray(values: ArrayLike, n: int) -> FloatArray:
+    """``values`` as a float array ``(n,)`` (one per ray), broadcast when it is not one."""
+    a = np.asarray(values, dtype=np.float64)
+    return a if a.shape == (n,) else np.broadcast_to(a, (n,))
 
 
 def _shape_for(ob: Obstacle, static: pymunk.Body) -> pymunk.Shape:
