@@ -1,10 +1,14 @@
-"""Real-time factor of the closed loop, and where the time goes (issue 4).
+"""Real-time factor of the closed loop, and where the time goes (issues 4 and 12).
 
 Runs the built-in ``multi`` scene (as ``hexakit run multi``) at the default rates on one
-core: simulated seconds per wall second (goal >= 100x; below 30x is not acceptable),
-then profiles one run and groups the time by stage of the loop. Run:
+core: simulated seconds per second of the loop's own CPU time (goal >= 100x; 30x was an
+earlier floor), the whole process with its start-up (``hexakit run multi --json`` as a
+new user types it), and a profile grouping the time by stage of the loop. With
+``--baseline DIR`` (a checkout of another revision) the loop's figure is measured for
+that code too, in a subprocess of the same run, and printed as a ratio. Run:
 
     .venv/bin/python benchmarks/bench_sim.py
+    .venv/bin/python benchmarks/bench_sim.py --baseline ../old-checkout --no-profile
 """
 
 from __future__ import annotations
@@ -16,10 +20,11 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse
 import cProfile
+import json
 import pstats
-
-from hexakit.sim import SimConfig, Simulation, controller_for
-from hexakit.world import load_scenario
+import subprocess
+import sys
+import time
 
 STAGES = {
     "gait (foot paths, reach guard, IK)": "gait/generator.py:step",
@@ -27,50 +32,98 @@ STAGES = {
     "PID + servo (10 periods, 18 joints)": "control/joints.py:advance",
     "gravity load (J^T f)": "control/servo.py:stance_load_torque",
     "forward kinematics of the actual joints": "kinematics/body.py:robot_fk",
+    "joint points for the body band": "kinematics/body.py:robot_points",
     "ground contact (how the body rests)": "kinematics/contact.py:_rest",
     "stance odometry (rigid 2D fit)": "kinematics/odometry.py:fit_rigid_2d",
+    "ground height under points": "world/world.py:ground_height",
     "world step (pymunk)": "world/world.py:step",
     "clearance query (pymunk)": "world/world.py:clearance",
-    "sensors (7 ray casts, 20 Hz)": "world/sensors.py:distances",
+    "sensors (ray casts, 20 Hz)": "world/sensors.py:distances",
     "controller decision (20 Hz)": ":decide",
 }
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scenario", default="multi")
-    parser.add_argument("--repeat", type=int, default=3)
-    args = parser.parse_args()
-    scenario = load_scenario(args.scenario)
-    factors = []
-    for _ in range(args.repeat):
-        sim = Simulation(scenario, controller_for(scenario), SimConfig())
-        log = sim.run()
-        factors.append(log.t[-1] / log.wall_time_s)
-    m = log.metrics()
-    print(
-        f"{args.scenario}: simulated {m['sim_time_s']:.1f} s, controller {sim.brain.name}, "
-        f"reached goal {m['reached_goal']}"
-    )
-    print(
-        f"real-time factor: best {max(factors):.1f}x, worst {min(factors):.1f}x over {args.repeat} runs "
-        f"(goal >= 100x; >= 30x required); {1e6 * log.wall_time_s / len(log.t):.0f} µs per 10 ms tick"
-    )
+def measure(scenario_name: str, repeat: int) -> dict[str, float]:
+    """The loop's CPU time per tick (best of ``repeat`` runs) and its real-time factor."""
+    from hexakit.sim import SimConfig, Simulation, controller_for
+    from hexakit.world import load_scenario
 
+    scenario = load_scenario(scenario_name)
+    best = float("inf")
+    for _ in range(repeat):
+        sim = Simulation(scenario, controller_for(scenario), SimConfig())
+        t0 = time.process_time()
+        log = sim.run()
+        best = min(best, (time.process_time() - t0) / len(log.t))
+    return {"us_per_tick": 1e6 * best, "factor": SimConfig().gait_dt_s / best, "t": log.t[-1]}
+
+
+def whole_process(scenario_name: str) -> float:
+    """Wall seconds of ``hexakit run NAME --json`` in a new process."""
+    t0 = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "hexakit", "run", scenario_name, "--json"],
+        check=True,
+        capture_output=True,
+    )
+    return time.perf_counter() - t0
+
+
+def profile(scenario_name: str) -> None:
+    from hexakit.sim import SimConfig, Simulation, controller_for
+    from hexakit.world import load_scenario
+
+    scenario = load_scenario(scenario_name)
     prof = cProfile.Profile()
     sim = Simulation(scenario, controller_for(scenario), SimConfig())
     prof.enable()
     sim.run()
     prof.disable()
     stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
-    total = sum(v[2] for v in stats.values())
     step_total = next(v[3] for k, v in stats.items() if k[0].endswith("sim.py") and k[2] == "step")
     print("where the time goes (cumulative, under the profiler, share of Simulation.step):")
     for label, key in STAGES.items():
         path, func = key.split(":")
         cum = sum(v[3] for k, v in stats.items() if k[2] == func and k[0].endswith(path))
         print(f"  {label:<42} {100 * cum / step_total:5.1f} %")
-    del total
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="multi")
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--baseline", help="a checkout of other code to measure beside")
+    parser.add_argument("--no-profile", action="store_true")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.worker:
+        print(json.dumps(measure(args.scenario, args.repeat)))
+        return
+    print(f"load average {os.getloadavg()[0]:.2f}")
+    now = measure(args.scenario, args.repeat)
+    print(
+        f"{args.scenario}: {now['t']:.2f} simulated s; loop {now['us_per_tick']:.0f} µs CPU "
+        f"per 10 ms tick = {now['factor']:.1f}x real time (best of {args.repeat}; goal >= 100x)"
+    )
+    wall = whole_process(args.scenario)
+    print(
+        f"whole process (`hexakit run {args.scenario} --json`, start-up included): "
+        f"{wall:.2f} s wall = {now['t'] / wall:.1f}x real time"
+    )
+    if args.baseline:
+        env = dict(os.environ, PYTHONPATH=args.baseline)
+        cmd = [sys.executable, __file__, "--worker", "--scenario", args.scenario]
+        done = subprocess.run(
+            [*cmd, "--repeat", str(args.repeat)], env=env, check=True, capture_output=True
+        )
+        old = json.loads(done.stdout)
+        print(
+            f"baseline {args.baseline}: {old['us_per_tick']:.0f} µs per tick = "
+            f"{old['factor']:.1f}x; this code is {old['us_per_tick'] / now['us_per_tick']:.2f}x "
+            "as fast"
+        )
+    if not args.no_profile:
+        profile(args.scenario)
 
 
 if __name__ == "__main__":
