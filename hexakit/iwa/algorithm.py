@@ -55,11 +55,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple
 
+import numpy as np
+
 from hexakit.errors import InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.boundary import follow_boundary, goal_direction_clear
 from hexakit.iwa.goal import goal_distance, heading_error
-from hexakit.iwa.heights import HeightParams, Posture, assess, forward_beams
+from hexakit.iwa.heights import HeightParams, Posture, assess, blocking_sides, forward_beams
 from hexakit.iwa.interface import ModeEvent, Observation
 from hexakit.iwa.limits import GAIT_LIMITS, WALKING
 from hexakit.iwa.paper import (
@@ -347,30 +349,35 @@ class IWA(PaperIWA):
         )
 
     def _read_heights(self, obs: Observation) -> Observation:
-        """B5: what is ahead, the posture for it, and the front reading the rules get."""
-        if "front" not in obs.sensor_names or all(s.planar for s in obs.sensors):
+        """B5: what is ahead, the posture for it, and the readings the rules get: the
+        front's, and each side's nearest blocking beam (:func:`blocking_sides`)."""
+        if not obs.sensors or all(s.planar for s in obs.sensors):
             return obs  # no height beams: nothing to read
+        distances = blocking_sides(obs.distances, obs.sensors)
         beams = forward_beams(
             obs.sensor_names, obs.distances, obs.sensors, self.posture.height_offset_m()
         )
-        ahead = assess(beams, self.heights)
-        before = self.posture.kind
-        change = self.posture.update(ahead, obs.pose)
-        if change is not None:
-            rule = {"step": "B5 low", "crouch": "B5 overhang", "stand": "B5 past"}[change[0]]
-            self.events.append(
-                ModeEvent(obs.time_s, before.upper(), change[0].upper(), f"{rule}: {change[1]}")
-            )
-        i = obs.sensor_names.index("front")
-        front = float(obs.distances[i])
-        if ahead.kind == "ground":
-            front = obs.sensors[i].range_m  # rising ground: walk on
-        elif not self.posture.passable(ahead):
-            front = min(front, ahead.distance_m)  # what the body would hit: go around
-        if front == float(obs.distances[i]):
+        if "front" in obs.sensor_names and any(b.name != "front" for b in beams):
+            ahead = assess(beams, self.heights)
+            before = self.posture.kind
+            change = self.posture.update(ahead, obs.pose)
+            if change is not None:
+                rule = {"step": "B5 low", "crouch": "B5 overhang", "stand": "B5 past"}
+                self.events.append(
+                    ModeEvent(
+                        obs.time_s,
+                        before.upper(),
+                        change[0].upper(),
+                        f"{rule[change[0]]}: {change[1]}",
+                    )
+                )
+            i = obs.sensor_names.index("front")
+            if ahead.kind == "ground":
+                distances[i] = obs.sensors[i].range_m  # rising ground: walk on
+            elif not self.posture.passable(ahead):
+                distances[i] = min(distances[i], ahead.distance_m)  # what the body would hit
+        if np.array_equal(distances, obs.distances):
             return obs
-        distances = obs.distances.copy()
-        distances[i] = front
         return dataclasses.replace(obs, distances=distances)
 
     def _handler(self, mode: Mode) -> Callable[[Observation], Decision]:

@@ -43,6 +43,7 @@ x axis (REP 103), angles radians (``max_slope_deg`` at this edge).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -179,6 +180,47 @@ def forward_beams(
         for s in sensors
         if s.name in index and abs(s.bearing_rad) <= FORWARD_BEARING_RAD
     ]
+
+
+def blocking_sides(distances: FloatArray, sensors: tuple[SensorInfo, ...]) -> FloatArray:
+    """The readings with each side sensor's the nearest of its own and of its height beams'.
+
+    A side sensor is a planar sensor that does not look ahead (its bearing more than
+    :data:`FORWARD_BEARING_RAD` off the body's +x); its height beams are the level,
+    non-planar beams on its mount looking where it looks (``hexakit.world.sensors``'
+    ``side_extras``: ``R1_foot``, ``R1_crouch`` ...). They sit at the heights of what
+    the robot can neither step over nor crouch under, so whatever one of them sees is a
+    boundary: the reading boundary following and the side rules act on is the nearest
+    hit of the three. A beam reading its range sees nothing and changes nothing. The
+    forward beams are :func:`assess`'s, not merged here.
+
+    ``distances`` are in the order of ``sensors``; a new array is returned.
+    """
+    out = np.array(distances, dtype=np.float64)
+    for i, j in side_beam_pairs(sensors):
+        if distances[j] < sensors[j].range_m * (1.0 - 1e-6):
+            out[i] = min(out[i], float(distances[j]))
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def side_beam_pairs(sensors: tuple[SensorInfo, ...]) -> tuple[tuple[int, int], ...]:
+    """(side sensor, one of its height beams) index pairs among ``sensors``
+    (:func:`blocking_sides`); computed once per layout."""
+    pairs = []
+    for i, s in enumerate(sensors):
+        if not s.planar or abs(s.bearing_rad) <= FORWARD_BEARING_RAD:
+            continue
+        for j, b in enumerate(sensors):
+            if (
+                not b.planar
+                and abs(b.tilt_rad) < 1e-9
+                and math.isclose(b.x_m, s.x_m, abs_tol=1e-9)
+                and math.isclose(b.y_m, s.y_m, abs_tol=1e-9)
+                and abs(math.remainder(b.bearing_rad - s.bearing_rad, math.tau)) < 1e-9
+            ):
+                pairs.append((i, j))
+    return tuple(pairs)
 
 
 def _hit_point(b: Beam) -> tuple[float, float]:

@@ -67,6 +67,9 @@ Optional tables (every key optional, defaults shown):
     front_high_m = 0.17     #   front_high's height, m (level)
     front_low_tilt_deg = 10.0    # front_low's tilt, positive down (0, 80]
     front_up_tilt_deg = -15.0    # front_up's tilt, negative: up [-80, 0)
+    extra_sides = false     # add the twelve beams of hexakit.world.sensors.side_extras:
+    side_foot_m = 0.04      #   X_foot's height on each side sensor X, m (level)
+    side_crouch_m = 0.16    #   X_crouch's height, m (level), above side_foot_m
 
     [terrain]               # the ground's height (hexakit.world.terrain): absent = flat
     kind = "ramp"           # flat | heightmap | ramp | rough, each with its own keys
@@ -114,6 +117,7 @@ from hexakit.world.sensors import (
     SensorMount,
     front_extras,
     paper_layout,
+    side_extras,
 )
 from hexakit.world.terrain import FlatGround, Terrain, terrain_from_table
 from hexakit.world.world import ARENA_WALL_HALF_M, Arena
@@ -128,6 +132,8 @@ BUILTIN_SCENARIOS = (
     "table",
     "ramp",
     "rough",
+    "high-bar",
+    "low-overhang",
 )
 
 MAX_NAME_CHARS = 120
@@ -194,10 +200,20 @@ class SensorOptions:
     """``front_low``'s tilt, rad, positive down."""
     front_up_tilt: float = FRONT_UP_TILT
     """``front_up``'s tilt, rad (negative: up)."""
+    extra_sides: bool = False
+    """Add two level beams on each side sensor (``R1_foot``, ``R1_crouch`` ...:
+    :func:`~hexakit.world.sensors.side_extras`) after the front ones: they see at the
+    sides what the robot can neither step over nor crouch under, so that ``iwa`` can
+    follow it round."""
+    side_foot_m: float = FRONT_FOOT_M
+    """``X_foot``'s height, m."""
+    side_crouch_m: float = FRONT_CROUCH_M
+    """``X_crouch``'s height, m."""
 
     def mounts(self, geometry: HexapodGeometry) -> tuple[SensorMount, ...]:
         """The paper's layout (:func:`~hexakit.world.sensors.paper_layout`) with these
-        options, then the extra front beams when ``extra_front``."""
+        options, then the extra front beams when ``extra_front``, then the side height
+        beams when ``extra_sides``."""
         paper = paper_layout(
             geometry,
             range_m=self.range_m,
@@ -209,21 +225,33 @@ class SensorOptions:
             front_beam_width=self.front_beam_width,
             front_rays=self.front_rays,
         )
-        if not self.extra_front:
-            return paper
-        return paper + front_extras(
-            geometry,
-            range_m=self.range_m,
-            height=self.height,
-            beam_width=self.front_beam_width,
-            rays=self.front_rays,
-            noise_std_m=self.noise_std_m,
-            foot_height=self.front_foot_m,
-            crouch_height=self.front_crouch_m,
-            high_height=self.front_high_m,
-            low_tilt=self.front_low_tilt,
-            up_tilt=self.front_up_tilt,
-        )
+        front: tuple[SensorMount, ...] = ()
+        if self.extra_front:
+            front = front_extras(
+                geometry,
+                range_m=self.range_m,
+                height=self.height,
+                beam_width=self.front_beam_width,
+                rays=self.front_rays,
+                noise_std_m=self.noise_std_m,
+                foot_height=self.front_foot_m,
+                crouch_height=self.front_crouch_m,
+                high_height=self.front_high_m,
+                low_tilt=self.front_low_tilt,
+                up_tilt=self.front_up_tilt,
+            )
+        sides: tuple[SensorMount, ...] = ()
+        if self.extra_sides:
+            sides = side_extras(
+                geometry,
+                range_m=self.range_m,
+                beam_width=self.beam_width,
+                rays=self.rays,
+                noise_std_m=self.noise_std_m,
+                foot_height=self.side_foot_m,
+                crouch_height=self.side_crouch_m,
+            )
+        return paper + front + sides
 
 
 @dataclass(frozen=True)
@@ -451,7 +479,16 @@ def parse_scenario(
             s.number("front_high_m", d.front_high_m, non_negative=True, maximum=MAX_SIZE_M),
             _tilt(s, "front_low_tilt_deg", d.front_low_tilt, down=True),
             _tilt(s, "front_up_tilt_deg", d.front_up_tilt, down=False),
+            s.boolean("extra_sides", d.extra_sides),
+            s.number("side_foot_m", d.side_foot_m, positive=True, maximum=MAX_SIZE_M),
+            s.number("side_crouch_m", d.side_crouch_m, positive=True, maximum=MAX_SIZE_M),
         )
+        if not sensors.side_foot_m < sensors.side_crouch_m:
+            raise s.fail(
+                "side_crouch_m",
+                f"a height above side_foot_m = {sensors.side_foot_m:g} m",
+                sensors.side_crouch_m,
+            )
         s.done()
     controller = ControllerTable()
     if (c := top.sub("controller")) is not None:

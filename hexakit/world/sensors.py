@@ -66,11 +66,15 @@ FloatArray = NDArray[np.float64]
 __all__ = [
     "FRONT_CROUCH_M",
     "FRONT_FOOT_M",
+    "FRONT_HEIGHT_BEAMS",
     "FRONT_HIGH_M",
     "FRONT_LOW_TILT",
     "FRONT_UP_TILT",
     "GROUND",
+    "HEIGHT_BEAMS",
     "NOTHING",
+    "SIDE_HEIGHT_BEAMS",
+    "SIDE_SENSORS",
     "BeamRays",
     "BodyRays",
     "ProximityReading",
@@ -80,12 +84,23 @@ __all__ = [
     "body_rays",
     "front_extras",
     "paper_layout",
+    "side_extras",
     "world_rays",
 ]
 
-HEIGHT_BEAMS = ("front_low", "front_foot", "front_crouch", "front_high", "front_up")
-"""The names of the extra front beams (:func:`front_extras`): they read heights, so the
-planar consumers of the readings (a map, boundary following) leave them out."""
+SIDE_SENSORS = ("R1", "R2", "R3", "L1", "L2", "L3")
+"""The paper's side sensors, the mounts :func:`side_extras` adds its beams to."""
+SIDE_BEAM_KINDS = ("foot", "crouch")
+"""The side height beams of one side sensor ``X`` are ``X_foot`` and ``X_crouch``."""
+FRONT_HEIGHT_BEAMS = ("front_low", "front_foot", "front_crouch", "front_high", "front_up")
+"""The names of the extra front beams (:func:`front_extras`)."""
+SIDE_HEIGHT_BEAMS = tuple(f"{s}_{k}" for s in SIDE_SENSORS for k in SIDE_BEAM_KINDS)
+"""The names of the side height beams (:func:`side_extras`): ``R1_foot``, ``R1_crouch``,
+``R2_foot`` ... ``L3_crouch``."""
+HEIGHT_BEAMS = FRONT_HEIGHT_BEAMS + SIDE_HEIGHT_BEAMS
+"""Every height beam's name (:func:`front_extras`, :func:`side_extras`): they read
+heights, so the planar consumers of the readings (a map, boundary following, the
+readings figure) leave them out."""
 FRONT_LOW_TILT = math.radians(10.0)
 """``front_low``'s tilt (rad, down): from 0.10 m it meets flat ground 0.58 m ahead, beyond
 the IWA's Dmin plus its hysteresis (0.53 m), so on flat ground it never reads nearer
@@ -255,6 +270,38 @@ def front_extras(
         beam("front_crouch", crouch_height, range_m),
         beam("front_high", high_height, range_m),
         beam("front_up", height, range_m, up_tilt),
+    )
+
+
+def side_extras(
+    geometry: HexapodGeometry,
+    *,
+    range_m: float = 1.0,
+    beam_width: float = math.radians(45.0),
+    rays: int = 5,
+    noise_std_m: float = 0.0,
+    foot_height: float = FRONT_FOOT_M,
+    crouch_height: float = FRONT_CROUCH_M,
+) -> tuple[SensorMount, ...]:
+    """Two level beams on each side sensor's mount and cone (the module's second table):
+    ``X_foot`` at ``foot_height`` and ``X_crouch`` at ``crouch_height`` for X in R1, R2,
+    R3, L1, L2, L3, in that order, each looking where ``X`` looks, as far.
+
+    What either sees is something the robot can neither step over (it stands at least
+    ``foot_height`` tall, and the front proves a step only below that) nor crouch under
+    (it reaches down to ``crouch_height``, where the crouched robot's top is): the side
+    readings a controller follows are the nearest of ``X``, ``X_foot`` and ``X_crouch``.
+    """
+    if not 0.0 < foot_height < crouch_height:
+        raise InputError(
+            "side_extras: need 0 < foot_height < crouch_height (m), got "
+            f"{foot_height!r} and {crouch_height!r}"
+        )
+    sides = [m for m in paper_layout(geometry) if m.name in SIDE_SENSORS]
+    return tuple(
+        SensorMount(f"{m.name}_{kind}", m.x, m.y, m.yaw, h, range_m, beam_width, rays, noise_std_m)
+        for m in sides
+        for kind, h in zip(SIDE_BEAM_KINDS, (foot_height, crouch_height), strict=True)
     )
 
 

@@ -25,7 +25,7 @@ def postures(log: SimLog) -> list[str]:
     return [e["to_mode"] for e in log.events if e["cause"].startswith("B5")]
 
 
-@pytest.mark.parametrize("scene", ["low-bar", "table", "ramp", "rough"])
+@pytest.mark.parametrize("scene", ["low-bar", "table", "ramp", "rough", "high-bar", "low-overhang"])
 def test_the_25d_scenes_are_reached_without_a_collision(scene: str) -> None:
     log = walk(scene)
     m = log.metrics()
@@ -37,6 +37,12 @@ def test_the_25d_scenes_are_reached_without_a_collision(scene: str) -> None:
     if scene == "low-bar":
         assert "STEP" in postures(log)  # ... and stepped over the bar, the body raised
         assert (log.command[:, 3] > 0).any()
+    if scene in ("high-bar", "low-overhang"):
+        # Neither stepped over nor crouched under: followed round, as a wall would be.
+        assert "STEP" not in postures(log) and "CROUCH" not in postures(log)
+        modes = [e["to_mode"] for e in log.events]
+        assert "FOLLOW_LEFT" in modes or "FOLLOW_RIGHT" in modes
+        assert np.abs(log.pose[:, 1]).max() > 0.6  # round an end of the 1.2 m obstacle
     if scene in ("ramp", "rough"):
         # The body keeps its height above the local ground: 0.11 m, +1 cm while stepping
         # over what the low beam takes for an obstacle, and what levelling adds.
@@ -104,3 +110,51 @@ def test_the_paper_rules_alone_walk_into_the_low_bar_they_cannot_see() -> None:
     )
     sc = dataclasses.replace(sc, duration_s=25.0)
     assert Simulation(sc, controller_for(sc)).run().metrics()["collisions"] > 0
+
+
+def test_without_the_side_height_beams_the_high_bar_is_not_gone_round() -> None:
+    """The side sensors at 0.10 m do not see the 9 cm bar: the front turns the robot
+    away, boundary following has nothing to follow, and it turns back into the bar (B2,
+    B4) without reaching the goal: why ``extra_sides`` exists. (With the side beams it
+    is there at 47 s.)"""
+    sc = load("high-bar")
+    sc = dataclasses.replace(
+        sc, sensors=dataclasses.replace(sc.sensors, extra_sides=False), duration_s=30.0
+    )
+    m = Simulation(sc, controller_for(sc)).run().metrics()
+    assert not m["reached_goal"] and m["collisions"] == 0
+
+
+AROUND = """
+name = "adversarial: go around"
+duration_s = 70.0
+[start]
+x = 0.0
+y = 0.0
+heading_deg = 10.0
+[goal]
+x = 2.8
+y = 0.3
+[sensors]
+extra_front = true
+extra_sides = true
+[[obstacles]]
+"""
+
+
+@pytest.mark.parametrize(
+    "obstacle",
+    [
+        'kind = "box"\nx = 1.3\ny = 0.2\nwidth = 0.08\ndepth = 1.6\nyaw_deg = 30.0\nheight = 0.095',
+        'kind = "circle"\nx = 1.5\ny = -0.15\nradius = 0.5\nheight = 0.3\nz_min = 0.12',
+    ],
+    ids=["9.5 cm bar at 30 degrees", "round overhang from 0.12 m"],
+)
+def test_what_it_can_neither_step_over_nor_crouch_under_is_gone_round(obstacle: str) -> None:
+    """Adversarial (placements the scenes were not tuned on): a slanted 9.5 cm bar across
+    a slanted path, and a round overhang off the line, from 0.12 m."""
+    sc = parse_scenario(AROUND + obstacle + "\n")
+    log = Simulation(sc, controller_for(sc)).run()
+    m = log.metrics()
+    assert m["reached_goal"] and m["collisions"] == 0, (m, log.events[-5:])
+    assert "STEP" not in postures(log) and "CROUCH" not in postures(log)
