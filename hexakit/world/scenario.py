@@ -61,13 +61,15 @@ Optional tables (every key optional, defaults shown):
     front_rays = 9
     noise_std_m = 0.0
     rear = false            # add a rear-facing sensor
-    extra_front = false     # add the five beams of hexakit.world.sensors.front_extras:
+    extra_front = ...       # add the five beams of hexakit.world.sensors.front_extras
+                            #   (absent: on when the scene needs them, see below):
     front_foot_m = 0.04     #   front_foot's height, m (level)
     front_crouch_m = 0.16   #   front_crouch's height, m (level)
     front_high_m = 0.17     #   front_high's height, m (level)
     front_low_tilt_deg = 10.0    # front_low's tilt, positive down (0, 80]
     front_up_tilt_deg = -15.0    # front_up's tilt, negative: up [-80, 0)
-    extra_sides = false     # add the twelve beams of hexakit.world.sensors.side_extras:
+    extra_sides = ...       # add the twelve beams of hexakit.world.sensors.side_extras
+                            #   (absent: on when the scene needs them, see below):
     side_foot_m = 0.04      #   X_foot's height on each side sensor X, m (level)
     side_crouch_m = 0.16    #   X_crouch's height, m (level), above side_foot_m
 
@@ -81,6 +83,13 @@ Optional tables (every key optional, defaults shown):
     name = "iwa"            # any registered name (`hexakit controllers`); absent: the default
     speed_mps = 0.1         # every other key is one of that controller's parameters
 
+``extra_front`` and ``extra_sides`` absent mean "as the scene needs"
+(:func:`needs_height_beams`): on when the paper's level sensors cannot see all of it (an
+obstacle whose z-range misses their height: lower, or floating above; or uneven ground),
+off in a scene of walls standing on flat ground, where the height beams would see the
+same faces at the same distances as the level ones (the paper's scenes run the same with
+them) and only cost rays. ``true`` or ``false`` says so whatever the scene.
+
 Loading validates everything and raises :class:`ScenarioError` naming the file, the key
 and what is allowed. Numbers must be finite and physical: coordinates within ±10 km,
 sizes up to 1 km, headings within ±360°, durations up to a day (the ``MAX_*`` constants
@@ -90,6 +99,7 @@ parameters by :func:`hexakit.sim.load` (the world does not know the controllers)
 
 from __future__ import annotations
 
+import dataclasses
 import errno
 import math
 import os
@@ -184,12 +194,11 @@ class SensorOptions:
     extra_front: bool = False
     """Add the beams that see what the robot would hit (``front_low``, ``front_foot``,
     ``front_crouch``, ``front_high``, ``front_up``:
-    :func:`~hexakit.world.sensors.front_extras`) after the paper's seven. Off by default
-    for now: the controllers that read the paper's sensors by name ignore them (the IWA,
-    the paper's IWA, Bug2 and DWA run the paper's scenes exactly as without them), but
-    the map-and-plan navigator folds every beam into its map as a level cone, and the
-    board and the sensors figure draw seven; turn it on in a scene with low obstacles or
-    overhangs (``[sensors] extra_front = true``)."""
+    :func:`~hexakit.world.sensors.front_extras`) after the paper's seven. A scenario
+    file that does not say is read as its scene needs (:func:`needs_height_beams`);
+    ``SensorOptions()``, with no scene, is the paper's layout. The controllers that
+    read the planar sensors only (``iwa-paper``, Bug2, DWA, the navigator:
+    :meth:`~hexakit.iwa.interface.Observation.planar`) ignore them."""
     front_foot_m: float = FRONT_FOOT_M
     """``front_foot``'s height, m."""
     front_crouch_m: float = FRONT_CROUCH_M
@@ -204,7 +213,7 @@ class SensorOptions:
     """Add two level beams on each side sensor (``R1_foot``, ``R1_crouch`` ...:
     :func:`~hexakit.world.sensors.side_extras`) after the front ones: they see at the
     sides what the robot can neither step over nor crouch under, so that ``iwa`` can
-    follow it round."""
+    follow it round. Absent from a file: as the scene needs, as ``extra_front``."""
     side_foot_m: float = FRONT_FOOT_M
     """``X_foot``'s height, m."""
     side_crouch_m: float = FRONT_CROUCH_M
@@ -300,6 +309,17 @@ class Scenario:
     """Where it came from: a file path, or ``builtin:NAME``."""
     text: str = ""
     """The TOML text it was read from (kept in logs)."""
+
+
+def needs_height_beams(
+    obstacles: tuple[Obstacle, ...], terrain: Terrain, sensor_height_m: float
+) -> bool:
+    """True when the paper's level sensors, at ``sensor_height_m`` (m), cannot see the
+    whole scene: an obstacle's z-range [z_min, height) misses that height (it is lower,
+    like a 9 cm bar, or starts above it, like a table top), or the ground is not flat.
+    What ``extra_front`` and ``extra_sides`` absent from ``[sensors]`` become."""
+    hidden = any(not ob.z_min <= sensor_height_m < ob.height for ob in obstacles)
+    return hidden or not isinstance(terrain, FlatGround)
 
 
 def _tilt(r: TableReader, key: str, default: float, *, down: bool) -> float:
@@ -448,8 +468,10 @@ def parse_scenario(
                 gait.cycle_time_s,
             )
     sensors = SensorOptions()
+    given: tuple[str, ...] = ()  # the height-beam switches the file sets
     if (s := top.sub("sensors")) is not None:
         d = sensors
+        given = tuple(k for k in ("extra_front", "extra_sides") if s.has(k))
         sensors = SensorOptions(
             s.number("range_m", d.range_m, positive=True, maximum=MAX_SENSOR_RANGE_M),
             s.number("height", d.height, non_negative=True, maximum=MAX_SIZE_M),
@@ -499,6 +521,10 @@ def parse_scenario(
     if (tr := top.sub("terrain")) is not None:
         terrain = terrain_from_table(tr)
     top.done()
+    if len(given) < 2:  # a switch not set: as the scene needs
+        needed = needs_height_beams(tuple(obstacles), terrain, sensors.height)
+        auto = {k: needed for k in ("extra_front", "extra_sides") if k not in given}
+        sensors = dataclasses.replace(sensors, **auto)
 
     if robot_radius_m is None:
         from hexakit.geometry import phantomx

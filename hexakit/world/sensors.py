@@ -46,6 +46,43 @@ below a free ``front_foot`` → step over; hits above a free ``front_crouch`` (`
 ``front_up``) → crouch under; ``front`` or ``front_foot`` and ``front_high`` together → a wall,
 go around. On flat ground every extra beam reads its range, so a controller that knows
 nothing of them (and takes a reading below the range for an obstacle) sees nothing there.
+
+What the robot must go round, at its sides (beyond the paper; :func:`side_extras`,
+``[sensors] extra_sides = true``). Going round is boundary following on the side
+sensors, level at 0.10 m. What the front beams find blocked but which lies wholly below
+0.10 m (a 9 cm bar: too high to step over, and the body meets it) or wholly above it (an
+overhang from 0.13 m: too low to crouch under) they do not see: the robot turns away from
+it, has nothing to follow, and turns back into it. So each side sensor ``X`` (R1 ... L3)
+gets two more level beams on its own mount and cone, as far as it looks:
+
+============  =======  ============================================================
+name          height   a hit is something the robot can neither ...
+============  =======  ============================================================
+``X_foot``    0.04 m   ... step over: it stands at least 4 cm tall, and the front
+                       proves a step only below ``front_foot``, at that height
+``X_crouch``  0.16 m   ... crouch under: it reaches down to 0.16 m, into the
+                       crouched robot's top (0.1596 m), as ``front_crouch`` tells
+============  =======  ============================================================
+
+Why these heights. They are the heights of the front's proofs, so the sides see exactly
+what the front's rules refuse: a boundary the front turns away from is one the sides can
+follow, and nothing the robot would step over (the 2 cm bar of ``low-bar``) or crouch
+under (the table from 0.163 m) is followed as a wall. With ``X`` at 0.10 m between them,
+an obstacle whose z-range holds 0.04, 0.10 or 0.16 m is seen; one that holds none of
+them is below 0.04 m (stepped over), from above 0.16 m (crouched under, or over the
+standing robot's 0.166 m), or a slab thinner than 6 cm floating between two beams (the
+layout's gap: the front finds it blocked and the sides miss it). Not the body band's own
+heights: the band moves with the posture (1 cm up stepping, 1.5 cm down crouching) and
+its bottom, the plate at 0.09 m, would miss the 5-9 cm bars the legs cannot step over.
+Level, not tilted, because boundary following needs a distance in the plane: a level
+beam's reading is one. The reading a controller follows on side ``X`` is the nearest of
+``X``, ``X_foot`` and ``X_crouch`` that see something (``iwa``'s B5,
+:func:`hexakit.iwa.heights.blocking_sides`); a controller that knows nothing of them
+reads ``X`` alone, as the paper does.
+
+Their limit: a level beam 4 cm up meets the ground where it rises 4 cm within the beam,
+relative to the body (a ramp seen at 45°, ±2 cm bumps, a rolled body: 2° drops a beam
+3.5 cm at 1 m), and the robot then keeps its distance from that ground as from a wall.
 """
 
 from __future__ import annotations

@@ -8,14 +8,17 @@ Each case traces the beams against a made-up obstacle with plain geometry.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from hexakit.errors import InputError
-from hexakit.iwa.heights import Beam, HeightParams, Posture, assess
+from hexakit.iwa.heights import Beam, HeightParams, Posture, assess, blocking_sides
+from hexakit.iwa.interface import PAPER_SENSORS
 
 X = 0.12
 LOW_TILT = math.radians(10.0)  # front_low: meets flat ground 0.576 m out, its range
@@ -190,3 +193,54 @@ def test_an_overhang_over_the_crouched_robot_is_crouched_under_or_clear(
 ) -> None:
     """Property: an overhang above the crouch beam (0.16 m) is never taken for a wall."""
     assert assess(trace(box=(s0, underside, 0.6))).kind in ("clear", "overhang")
+
+
+# ------------------------------------------------------------- the side height beams
+PAPER7 = PAPER_SENSORS[:7]
+SIDE_BEAMS = tuple(
+    s._replace(name=f"{s.name}_{kind}", height_m=h, planar=False)
+    for s in PAPER7[1:]
+    for kind, h in (("foot", 0.04), ("crouch", 0.16))
+)
+LAYOUT = PAPER7 + SIDE_BEAMS
+NAMES = tuple(s.name for s in LAYOUT)
+
+
+def readings(**d: float) -> np.ndarray:
+    return np.array([d.get(n, 1.0) for n in NAMES])
+
+
+def test_each_side_reads_the_nearest_of_its_beams_that_see_something() -> None:
+    out = blocking_sides(readings(R2=0.8, R2_foot=0.35, L1_crouch=0.5, L3=0.4), LAYOUT)
+    got = dict(zip(NAMES, out, strict=True))
+    assert got["R2"] == 0.35  # the bar under R2, seen by R2_foot
+    assert got["L1"] == 0.5  # the overhang over L1, seen by L1_crouch
+    assert got["L3"] == 0.4  # R3's own reading, nothing nearer
+    assert got["front"] == 1.0 and got["R1"] == 1.0
+    assert got["R2_foot"] == 0.35  # the beams themselves unchanged
+
+
+def test_a_side_beam_reading_its_range_changes_nothing_and_the_front_is_not_merged() -> None:
+    short = tuple(s._replace(range_m=0.5) if not s.planar else s for s in LAYOUT)
+    assert (blocking_sides(readings(R2_foot=0.5), short) == readings(R2_foot=0.5)).all()
+    front_foot = PAPER7[0]._replace(name="front_foot", height_m=0.04, planar=False)
+    layout = (*LAYOUT, front_foot)
+    d = np.append(readings(), 0.3)
+    assert blocking_sides(d, layout)[0] == 1.0  # the front's beams are assess()'s
+
+
+def test_the_iwa_steps_away_from_what_only_a_side_beam_sees() -> None:
+    """R3 on the merged reading: a 9 cm bar 0.15 m off the right (R1_foot) is stepped
+    away from; with B5 off the IWA reads R1 alone, as the paper does, and walks on."""
+    from hexakit.iwa.algorithm import IWA, IWAParams
+    from hexakit.iwa.interface import Observation
+
+    def mode(body_height: bool) -> str:
+        iwa = IWA(IWAParams(body_height=body_height))
+        o = Observation(0.0, readings(R1_foot=0.15), NAMES, (0.0, 0.0, 0.0), (5.0, 0.0, 0.25))
+        o = dataclasses.replace(o, sensors=LAYOUT)
+        iwa.decide(o)
+        return iwa.state
+
+    assert mode(True) == "SIDESTEP_LEFT"
+    assert mode(False) == "FORWARD"

@@ -106,7 +106,8 @@ def test_the_paper_rules_alone_walk_into_the_low_bar_they_cannot_see() -> None:
     """Without the height beams a 9 cm bar is invisible to the paper's sensors: the robot
     meets it with its body (the band), as a new user found before the band existed."""
     sc = parse_scenario(
-        ADVERSARIAL.replace("extra_front = true", "extra_front = false") + "height = 0.09\n"
+        ADVERSARIAL.replace("extra_front = true", "extra_front = false\nextra_sides = false")
+        + "height = 0.09\n"
     )
     sc = dataclasses.replace(sc, duration_s=25.0)
     assert Simulation(sc, controller_for(sc)).run().metrics()["collisions"] > 0

@@ -178,3 +178,54 @@ speed_mps = 0.08
 def test_missing_file() -> None:
     with pytest.raises(ScenarioError, match="no such scenario file, and not a built-in scenario"):
         load_scenario("/nonexistent/field.toml")
+
+
+BAR = '[[obstacles]]\nkind = "box"\nx = 1.2\ny = 0.0\nwidth = 0.1\ndepth = 1.2\nheight = 0.09\n'
+
+
+@pytest.mark.parametrize(
+    ("extra", "beams"),
+    [
+        ("", False),  # walls standing on flat ground: the level sensors see them all
+        (BAR, True),  # a 9 cm bar, under the level sensors
+        (BAR.replace("height = 0.09", "height = 0.4\nz_min = 0.13"), True),  # an overhang
+        ('[terrain]\nkind = "ramp"\nx_start = 1.0\nx_end = 2.0\nrise_m = 0.1\n', True),
+        (BAR + "[sensors]\nextra_sides = false\n", True),  # front as needed, sides as said
+        ("[sensors]\nextra_front = true\nextra_sides = true\n", True),  # said, whatever
+    ],
+    ids=["walls", "9 cm bar", "overhang", "ramp", "sides said off", "said on"],
+)
+def test_the_height_beams_are_on_when_the_scene_needs_them(extra: str, beams: bool) -> None:
+    sc = parse_scenario(GOOD + extra, "h.toml")
+    assert sc.sensors.extra_front is beams
+    assert sc.sensors.extra_sides is (beams and "extra_sides = false" not in extra)
+
+
+def test_the_paper_scenes_keep_the_papers_sensors_and_multi_adds_the_front_beams() -> None:
+    for name in ("front", "front-right", "front-left", "confined"):
+        s = load_scenario(name).sensors
+        assert not s.extra_front and not s.extra_sides, name
+    s = load_scenario("multi").sensors
+    assert s.extra_front and not s.extra_sides  # said so in the file: the pinned run
+    for name in ("low-bar", "table", "ramp", "rough", "high-bar", "low-overhang"):
+        s = load_scenario(name).sensors
+        assert s.extra_front and s.extra_sides, name
+
+
+@pytest.mark.parametrize(
+    ("sensors", "message"),
+    [
+        ("side_crouch_m = 0.03", r"sensors.side_crouch_m.*above side_foot_m = 0.04 m"),
+        ("side_foot_m = 0.0", r"sensors.side_foot_m"),
+        ("side_foot_m = -0.02", r"sensors.side_foot_m"),
+        ("extra_sides = 1", r"sensors.extra_sides"),
+    ],
+)
+def test_bad_side_beam_keys_are_refused(sensors: str, message: str) -> None:
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario(GOOD + f"[sensors]\n{sensors}\n", "bad.toml")
+
+
+def test_the_side_beam_heights_are_read() -> None:
+    sc = parse_scenario(GOOD + "[sensors]\nextra_sides = true\nside_foot_m = 0.05\n", "s.toml")
+    assert sc.sensors.side_foot_m == 0.05 and sc.sensors.side_crouch_m == 0.16

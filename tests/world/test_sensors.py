@@ -21,7 +21,17 @@ from hexakit.world import (
     parse_scenario,
 )
 from hexakit.world.scenario import SensorOptions
-from hexakit.world.sensors import FRONT_LOW_TILT, GROUND, NOTHING, front_extras
+from hexakit.world.sensors import (
+    FRONT_CROUCH_M,
+    FRONT_FOOT_M,
+    FRONT_LOW_TILT,
+    GROUND,
+    HEIGHT_BEAMS,
+    NOTHING,
+    SIDE_HEIGHT_BEAMS,
+    front_extras,
+    side_extras,
+)
 
 ROBOT = phantomx()
 LAYOUT = paper_layout(ROBOT)
@@ -210,3 +220,49 @@ def test_sensor_info_carries_height_and_tilt_with_defaults() -> None:
     tilted = info._replace(name="front_low", tilt_rad=math.radians(10))
     d = 0.4
     assert tilted.height_m - d * math.sin(tilted.tilt_rad) == pytest.approx(0.0305, abs=1e-4)
+
+
+def test_the_side_beams_sit_on_the_side_sensors_at_the_proof_heights() -> None:
+    sides = side_extras(ROBOT)
+    paper = {m.name: m for m in paper_layout(ROBOT, beam_width=math.radians(45), rays=5)}
+    assert tuple(m.name for m in sides) == SIDE_HEIGHT_BEAMS
+    assert set(SIDE_HEIGHT_BEAMS) <= set(HEIGHT_BEAMS)  # not planar: sim marks them so
+    for m in sides:
+        x = paper[m.name.split("_")[0]]
+        assert (m.x, m.y, m.yaw, m.beam_width, m.rays, m.range_m, m.tilt) == (
+            x.x,
+            x.y,
+            x.yaw,
+            x.beam_width,
+            x.rays,
+            x.range_m,
+            0.0,
+        )
+        assert m.height == (FRONT_FOOT_M if m.name.endswith("_foot") else FRONT_CROUCH_M)
+    with pytest.raises(InputError, match="foot_height < crouch_height"):
+        side_extras(ROBOT, foot_height=0.2)
+
+
+@pytest.mark.parametrize(
+    ("z_range", "seen"),
+    [
+        ((0.0, 0.09), {"R2_foot"}),  # a 9 cm bar: under R2 at 0.10 m
+        ((0.13, 0.4), {"R2_crouch"}),  # an overhang from 0.13 m: over R2
+        ((0.0, 0.3), {"R2", "R2_foot", "R2_crouch"}),  # a wall: all three, as far
+        ((0.0, 0.02), set()),  # a 2 cm bar, stepped over: not a boundary
+        ((0.163, 0.4), set()),  # the table, crouched under: not a boundary
+    ],
+)
+def test_a_side_beam_sees_what_the_robot_can_neither_step_over_nor_crouch_under(
+    z_range: tuple[float, float], seen: set[str]
+) -> None:
+    z_min, top = z_range
+    bar = Box(0.0, -0.5, 1.0, 0.1, 0.0, top, z_min)  # 0.45 m to the right of the centre
+    world = World(ROBOT, (bar,))
+    mounts = paper_layout(ROBOT, beam_width=math.radians(45), rays=5) + side_extras(ROBOT)
+    distances = ProximitySensors(mounts).distances(world)
+    readings = dict(zip([m.name for m in mounts], distances, strict=True))
+    hits = {n for n in ("R2", "R2_foot", "R2_crouch") if readings[n] < 1.0}
+    assert hits == seen
+    for n in seen:
+        assert readings[n] == pytest.approx(0.45 + ROBOT.mounts[1][1])  # R2 at y = -0.10 m
