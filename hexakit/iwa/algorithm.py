@@ -61,7 +61,14 @@ from hexakit.errors import InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.boundary import follow_boundary, goal_direction_clear
 from hexakit.iwa.goal import goal_distance, heading_error
-from hexakit.iwa.heights import HeightParams, Posture, assess, blocking_sides, forward_beams
+from hexakit.iwa.heights import (
+    HeightParams,
+    Posture,
+    assess,
+    blocking_sides,
+    check_heights,
+    forward_beams,
+)
 from hexakit.iwa.interface import ModeEvent, Observation
 from hexakit.iwa.limits import GAIT_LIMITS, WALKING
 from hexakit.iwa.paper import (
@@ -78,6 +85,7 @@ from hexakit.iwa.paper import (
 )
 
 FOLLOW = {"left": Mode.FOLLOW_LEFT, "right": Mode.FOLLOW_RIGHT}
+_HEIGHTS = HeightParams()
 
 _M = Mode
 _FOLLOWING = (_M.FOLLOW_LEFT, _M.FOLLOW_RIGHT)
@@ -129,9 +137,7 @@ class IWAParams(IWAPaperParams):
     Attributes
     ----------
     boundary_following, no_progress_escape, rear_aware_reversing, loop_detection, body_height : bool
-        The switches of B1-B5 (module docstring); B5's own settings are
-        :class:`~hexakit.iwa.heights.HeightParams`'.
-        The switches of B1, B2, B3 and B4 (module docstring). B4 needs B1.
+        The switches of B1-B5 (module docstring). B4 needs B1.
     follow_distance_m : float, m
         B1: side reading kept while following (0.35 m: between Dsmin and the range, about
         0.2 m of clearance).
@@ -182,6 +188,12 @@ class IWAParams(IWAPaperParams):
         B1: walking to the goal (R4) starts once facing it within this (10°); farther
         off the robot first turns in place, and R2 waits (turning in place approaches
         nothing): leaving a boundary, the front sweeps past its edge without a new hit.
+    look_ahead_m ... hold_past_m : float, m (``max_slope_deg``: deg)
+        B5's settings, ``look_ahead_m``, ``ground_tolerance_m``, ``max_slope_deg``,
+        ``max_step_m``, ``step_margin_m``, ``step_raise_m``, ``robot_top_m``,
+        ``crouched_top_m``, ``max_crouch_m``, ``crouch_margin_m``, ``hold_past_m``:
+        :class:`~hexakit.iwa.heights.HeightParams`' fields, documented and defaulted
+        there (their one home) and checked as there; :attr:`heights` gathers them.
     """
 
     boundary_following: bool = True
@@ -208,16 +220,35 @@ class IWAParams(IWAPaperParams):
     loop_min_travel_m: float = 1.0
     flip_turn_deg: float = 150.0
     face_goal_deg: float = 10.0
+    # B5: HeightParams' fields, their defaults HeightParams' own.
+    look_ahead_m: float = _HEIGHTS.look_ahead_m
+    ground_tolerance_m: float = _HEIGHTS.ground_tolerance_m
+    max_slope_deg: float = _HEIGHTS.max_slope_deg
+    max_step_m: float = _HEIGHTS.max_step_m
+    step_margin_m: float = _HEIGHTS.step_margin_m
+    step_raise_m: float = _HEIGHTS.step_raise_m
+    robot_top_m: float = _HEIGHTS.robot_top_m
+    crouched_top_m: float = _HEIGHTS.crouched_top_m
+    max_crouch_m: float = _HEIGHTS.max_crouch_m
+    crouch_margin_m: float = _HEIGHTS.crouch_margin_m
+    hold_past_m: float = _HEIGHTS.hold_past_m
 
     NON_NEGATIVE: ClassVar[tuple[str, ...]] = (
         *IWAPaperParams.NON_NEGATIVE,
         "leave_progress_m",
         "free_side_exit_deg",
+        *(n for n in HeightParams.names() if n not in HeightParams.POSITIVE),
     )
+
+    @property
+    def heights(self) -> HeightParams:
+        """B5's settings as a :class:`~hexakit.iwa.heights.HeightParams`."""
+        return HeightParams(**{n: getattr(self, n) for n in HeightParams.names()})
 
     def __post_init__(self) -> None:
         super().__post_init__()
         cls = type(self).__name__
+        check_heights(self, cls)
         if self.follow_steer_fraction > 1:
             raise InputError(f"{cls}.follow_steer_fraction must be <= 1")
         if self.follow_speed_mps > GAIT_LIMITS.max_vx_mps:
@@ -329,7 +360,7 @@ class IWA(PaperIWA):
     def reset(self) -> None:
         """Forget the run (modes, events, and B5's posture)."""
         super().reset()
-        self.heights = HeightParams()
+        self.heights = self.params.heights
         self.posture = Posture(self.heights)
 
     def _new_memory(self) -> ExtendedMemory:

@@ -43,11 +43,12 @@ x axis (REP 103), angles radians (``max_slope_deg`` at this edge).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -142,16 +143,40 @@ class HeightParams:
     crouch_margin_m: float = 0.0
     hold_past_m: float = 0.45
 
+    POSITIVE: ClassVar[tuple[str, ...]] = ("look_ahead_m", "max_slope_deg", "robot_top_m")
+    """The settings that must be > 0; every other one may be 0 (a margin of none, no
+    raise, no crouch, no hold)."""
+
     def __post_init__(self) -> None:
-        for name, v in vars(self).items():
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                raise InputError(f"HeightParams.{name} must be a finite number, got {v!r}")
-            if v < 0 or (v == 0 and name in ("look_ahead_m", "max_slope_deg", "robot_top_m")):
-                raise InputError(f"HeightParams.{name} must be positive, got {v!r}")
-        if not self.max_slope_deg < 60.0:
-            raise InputError(
-                f"HeightParams.max_slope_deg must be below 60, got {self.max_slope_deg}"
-            )
+        check_heights(self, "HeightParams")
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The settings' names, in order (what ``iwa`` takes as its own parameters)."""
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+
+def check_heights(p: object, owner: str) -> None:
+    """Raise :class:`~hexakit.errors.InputError` unless ``p``'s :class:`HeightParams`
+    settings (attributes of those names) are allowed; ``owner`` names them in the message
+    (``HeightParams``, or ``IWAParams``, which carries them as parameters of ``iwa``)."""
+    values = {name: getattr(p, name) for name in HeightParams.names()}
+    for name, v in values.items():
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise InputError(f"{owner}.{name} must be a finite number, got {v!r}")
+        if name in HeightParams.POSITIVE and not v > 0:
+            raise InputError(f"{owner}.{name} must be a positive number, got {v!r}")
+        if v < 0:
+            raise InputError(f"{owner}.{name} must be a number >= 0, got {v!r}")
+    if not values["max_slope_deg"] < 60.0:
+        raise InputError(
+            f"{owner}.max_slope_deg must be below 60 (deg), got {values['max_slope_deg']}"
+        )
+    if values["crouched_top_m"] > values["robot_top_m"]:
+        raise InputError(
+            f"{owner}.crouched_top_m must be at most robot_top_m = {values['robot_top_m']} m "
+            f"(crouching does not raise the robot's top), got {values['crouched_top_m']}"
+        )
 
 
 def forward_beams(

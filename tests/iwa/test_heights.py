@@ -244,3 +244,56 @@ def test_the_iwa_steps_away_from_what_only_a_side_beam_sees() -> None:
 
     assert mode(True) == "SIDESTEP_LEFT"
     assert mode(False) == "FORWARD"
+
+
+# ------------------------------------------------- B5's settings as iwa's parameters
+def test_b5s_settings_are_iwa_parameters_with_heightparams_defaults() -> None:
+    from hexakit.iwa.algorithm import IWAParams
+
+    names = {f.name for f in dataclasses.fields(IWAParams)}
+    assert set(HeightParams.names()) <= names
+    assert IWAParams().heights == HeightParams()  # one home: HeightParams' defaults
+
+
+def test_b5s_settings_are_set_from_the_controller_table_and_param() -> None:
+    from hexakit.iwa.registry import make_controller
+    from hexakit.sim import controller_for
+    from hexakit.world import parse_scenario
+
+    c = make_controller("iwa", {"max_step_m": 0.03, "hold_past_m": 0.3}, "--param")
+    assert c.heights.max_step_m == 0.03 and c.posture.params.hold_past_m == 0.3
+    text = (
+        'name = "t"\nduration_s = 1.0\n[start]\nx = 0.0\ny = 0.0\n[goal]\nx = 3.0\ny = 0.0\n'
+        "[controller]\nmax_crouch_m = 0.01\nlook_ahead_m = 0.8\n"
+    )
+    sc = parse_scenario(text, "t.toml")
+    c = controller_for(sc, None, {"step_raise_m": 0.0})
+    h = c.heights
+    assert (h.max_crouch_m, h.look_ahead_m, h.step_raise_m) == (0.01, 0.8, 0.0)
+    assert c.posture.height_offset_m() == 0.0
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("look_ahead_m", 0.0, r"look_ahead_m must be a positive number, got 0.0"),
+        ("max_crouch_m", -0.01, r"max_crouch_m must be a number >= 0, got -0.01"),
+        ("max_slope_deg", 70.0, r"max_slope_deg must be below 60 \(deg\), got 70.0"),
+        ("crouched_top_m", 0.2, r"crouched_top_m must be at most robot_top_m = 0.166 m"),
+        ("hold_past_m", "far", r"hold_past_m must be a finite number"),
+        ("step_margin_m", True, r"step_margin_m must be a finite number"),
+    ],
+)
+def test_bad_b5_settings_are_refused_in_one_line(key: str, value: object, message: str) -> None:
+    from hexakit.iwa.registry import make_params
+
+    with pytest.raises(InputError, match=r"^--param: .*" + message) as exc:
+        make_params("iwa", {key: value}, "--param")
+    assert "\n" not in str(exc.value)
+
+
+def test_the_papers_iwa_has_no_b5_settings() -> None:
+    from hexakit.iwa.registry import make_params
+
+    with pytest.raises(InputError, match="unknown key 'max_step_m'"):
+        make_params("iwa-paper", {"max_step_m": 0.03}, "--param")
