@@ -8,6 +8,7 @@ body's height over the terrain), then the adversarial cases the scenes do not sh
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import pytest
@@ -17,8 +18,17 @@ from hexakit.world import parse_scenario
 
 
 def walk(scene: str, controller: str | None = None, **params: object) -> SimLog:
+    if controller is None and not params:
+        return default_walk(scene)
     sc = load(scene)
     return Simulation(sc, controller_for(sc, controller, params or None)).run()
+
+
+@functools.cache
+def default_walk(scene: str) -> SimLog:
+    """A scene walked by its own controller: once per session, shared by the tests."""
+    sc = load(scene)
+    return Simulation(sc, controller_for(sc)).run()
 
 
 def postures(log: SimLog) -> list[str]:
@@ -95,7 +105,8 @@ depth = 1.0
 )
 def test_what_it_can_neither_step_over_nor_crouch_under_is_not_hit(extent: str) -> None:
     """Adversarial: a 9 cm bar (below the planar sensors at 0.10 m) and an overhang below
-    the crouched top. The height beams see both: the robot does not walk into them."""
+    the crouched top. The height beams see both (the file sets ``extra_front``; the side
+    beams come on by themselves, as the scene needs): the robot does not walk into them."""
     sc = parse_scenario(ADVERSARIAL + extent + "\n")
     log = Simulation(sc, controller_for(sc)).run()
     assert log.metrics()["collisions"] == 0
@@ -111,6 +122,17 @@ def test_the_paper_rules_alone_walk_into_the_low_bar_they_cannot_see() -> None:
     )
     sc = dataclasses.replace(sc, duration_s=25.0)
     assert Simulation(sc, controller_for(sc)).run().metrics()["collisions"] > 0
+
+
+def test_the_high_bar_is_gone_round_as_a_wall_of_its_footprint_would_be() -> None:
+    """The side beams make a 9 cm bar a boundary like any other: the path round it is the
+    path round a 0.3 m wall standing where it stands (the level sensors see the wall)."""
+    bar = walk("high-bar")
+    sc = load("high-bar")
+    wall = dataclasses.replace(sc, obstacles=(dataclasses.replace(sc.obstacles[0], height=0.3),))
+    log = Simulation(wall, controller_for(wall)).run()
+    assert log.pose.shape == bar.pose.shape
+    np.testing.assert_allclose(log.pose, bar.pose, rtol=0, atol=1e-9)
 
 
 def test_without_the_side_height_beams_the_high_bar_is_not_gone_round() -> None:
