@@ -36,6 +36,7 @@ from hexakit.kinematics.body import neutral_feet
 from hexakit.kinematics.contact import rest_on_ground
 from hexakit.sim import Simulation, controller_for, fit_rigid_2d, load, metrics
 from hexakit.world import Box, Circle, ProximitySensors, World, paper_layout, parse_scenario
+from hexakit.world.sensors import side_extras
 
 # Every file this tutorial writes goes under OUT: $HEXAKIT_TUTORIAL_OUT, or a new
 # temporary folder (printed), never the folder you run it from.
@@ -187,6 +188,21 @@ postures = [e["to_mode"] for e in table_log.events if e["cause"].startswith("B5"
 print("table:", table_log.metrics()["collisions"], "collisions, postures", postures)
 
 # %% [markdown]
+# The paper's side sensors are level at 0.10 m: L2 missed the 5 cm box above, which the
+# robot can no more step over (its highest step is 4.6 cm) than walk through. To go round
+# what it can neither step over nor crouch under, each side sensor also looks at 0.04 m
+# and 0.16 m, the heights at which the front beams prove a step or a crouch (`L2_foot`,
+# `L2_crouch`: `[sensors] extra_sides`, on by themselves in a scene with something under
+# or over 0.10 m), and the extended IWA follows the nearest of the three. So it goes
+# round a 9 cm bar (`hexakit run high-bar`) and an overhang from 0.13 m
+# (`hexakit run low-overhang`) as it goes round a wall.
+
+# %%
+with_sides = ProximitySensors(paper_layout(robot) + side_extras(robot, beam_width=0.0, rays=1))
+seen = dict(zip(with_sides.names, with_sides.distances(world), strict=True))
+print(", ".join(f"{n} {seen[n]:.2f} m" for n in ("L2", "L2_foot", "L2_crouch")))
+
+# %% [markdown]
 # ## Checkpoints
 
 # %%
@@ -200,4 +216,5 @@ assert log.twist[-100:, 0].mean() > 0.1  # the feet still walk while the body is
 assert rest.support.tolist() == [True, False, True, False, True, False]  # the lower tripod
 assert ramp_log.metrics()["reached_goal"] and 8.0 < pitch_deg < 11.0
 assert "CROUCH" in postures and table_log.metrics()["collisions"] == 0
+assert seen["L2"] == 1.0 and seen["L2_foot"] < 1.0  # the 5 cm box, seen at 0.04 m
 print("tutorial 06: all checkpoints passed")

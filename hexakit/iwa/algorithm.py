@@ -43,8 +43,14 @@ is a :class:`~hexakit.iwa.interface.ModeEvent` in :attr:`IWA.events`, cause incl
       for the crouched robot below it is crouched under (a lower body); either posture
       holds until the robot is past it. Anything else the body would hit (a bar under
       the planar sensors, say) is the front reading the rules act on, and is gone
-      around. Posture changes are events too (STAND, STEP, CROUCH; rule ``B5``).
-      Without the height beams (``[sensors] extra_front = false``) B5 changes nothing.
+      around: each side reading is the nearest of the side sensor's own and of its
+      height beams' (:func:`~hexakit.iwa.heights.blocking_sides`, ``R1_foot`` at
+      0.04 m and ``R1_crouch`` at 0.16 m ...), so B1 follows a 9 cm bar or an overhang
+      from 0.13 m as it follows a wall, and R3 steps away from it. Posture changes are
+      events too (STAND, STEP, CROUCH; rule ``B5``); B5's settings are parameters
+      (``max_step_m``, ``hold_past_m`` ...: :class:`~hexakit.iwa.heights.HeightParams`).
+      Without the height beams (``[sensors] extra_front = false``, ``extra_sides =
+      false``) B5 changes nothing.
 """
 
 from __future__ import annotations
@@ -340,7 +346,8 @@ class IWA(PaperIWA):
     name: ClassVar[str] = "iwa"
     summary: ClassVar[str] = (
         "the Intelligent Walking Algorithm: the paper's rules plus boundary following, "
-        "no-progress escape, rear-aware reversing and loop detection, each switchable"
+        "no-progress escape, rear-aware reversing, loop detection and body height, "
+        "each switchable"
     )
     Params: ClassVar[type] = IWAParams
     params: IWAParams

@@ -37,6 +37,10 @@ Each decision needs proof from a free beam, so what the beams cannot tell apart 
 keeps that posture (:class:`Posture`) until its centre is ``hold_past_m`` beyond where
 it first saw the obstacle, since the beams lose sight of what passes under them.
 
+What is blocked is gone round by boundary following on the side sensors, which are
+level at 0.10 m and miss a 9 cm bar or an overhang from 0.13 m; the side height beams
+see them, and :func:`blocking_sides` gives each side the nearest of its beams' hits.
+
 Heights are metres above the ground under the robot, distances metres along the body's
 x axis (REP 103), angles radians (``max_slope_deg`` at this edge).
 """

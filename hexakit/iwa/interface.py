@@ -28,8 +28,9 @@ class SensorInfo(NamedTuple):
     """Where one proximity sensor sits on the body and where it looks."""
 
     name: str
-    """The paper's name: ``front``, ``R1``..``R3``, ``L1``..``L3`` (or ``rear``); the extra
-    front beams ``front_low``, ``front_high``, ``front_up`` (``hexakit.world.sensors``)."""
+    """The paper's name: ``front``, ``R1``..``R3``, ``L1``..``L3`` (or ``rear``); the height
+    beams ``front_low``, ``front_foot``, ``front_crouch``, ``front_high``, ``front_up`` and
+    ``R1_foot``, ``R1_crouch`` ... ``L3_crouch`` (``hexakit.world.sensors``)."""
     bearing_rad: float
     """Direction of the beam's centre, rad, body frame, from +x counter-clockwise."""
     cone_rad: float
