@@ -61,15 +61,15 @@ Optional tables (every key optional, defaults shown):
     front_rays = 9
     noise_std_m = 0.0
     rear = false            # add a rear-facing sensor
-    extra_front = ...       # add the five beams of hexakit.world.sensors.front_extras
-                            #   (absent: on when the scene needs them, see below):
+    # extra_front = true    # the five beams of hexakit.world.sensors.front_extras
+                            #   (true, false; absent: as the scene needs, below)
     front_foot_m = 0.04     #   front_foot's height, m (level)
     front_crouch_m = 0.16   #   front_crouch's height, m (level)
     front_high_m = 0.17     #   front_high's height, m (level)
     front_low_tilt_deg = 10.0    # front_low's tilt, positive down (0, 80]
     front_up_tilt_deg = -15.0    # front_up's tilt, negative: up [-80, 0)
-    extra_sides = ...       # add the twelve beams of hexakit.world.sensors.side_extras
-                            #   (absent: on when the scene needs them, see below):
+    # extra_sides = true    # the twelve beams of hexakit.world.sensors.side_extras
+                            #   (true, false; absent: as the scene needs, below)
     side_foot_m = 0.04      #   X_foot's height on each side sensor X, m (level)
     side_crouch_m = 0.16    #   X_crouch's height, m (level), above side_foot_m
 
