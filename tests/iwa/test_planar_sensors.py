@@ -42,3 +42,17 @@ def test_a_height_beam_hit_is_not_a_hit_point_nor_a_blocked_goal_direction() -> 
     assert goal_direction_clear(obs, 0.5)
     seen = observation(0.3, front_m=0.3)  # the planar front sees it too: a hit, not clear
     assert len(seen.hit_points()) == 1 and not goal_direction_clear(seen, 0.5)
+
+
+def test_in_a_simulation_the_side_height_beams_are_not_planar_and_pair_with_their_sensor() -> None:
+    """The world's layout as a controller gets it: the twelve side beams are height beams
+    (the planar consumers drop them), each paired with the side sensor it sits on."""
+    from hexakit.iwa.heights import side_beam_pairs
+    from hexakit.sim import Simulation, load
+
+    obs = Simulation(load("high-bar"))._observe()
+    assert obs.planar().sensor_names == ("front", "R1", "R2", "R3", "L1", "L2", "L3")
+    names = obs.sensor_names
+    pairs = {(names[i], names[j]) for i, j in side_beam_pairs(obs.sensors)}
+    sides = ("R1", "R2", "R3", "L1", "L2", "L3")
+    assert pairs == {(x, f"{x}_{k}") for x in sides for k in ("foot", "crouch")}
