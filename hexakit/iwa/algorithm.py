@@ -43,8 +43,14 @@ is a :class:`~hexakit.iwa.interface.ModeEvent` in :attr:`IWA.events`, cause incl
       for the crouched robot below it is crouched under (a lower body); either posture
       holds until the robot is past it. Anything else the body would hit (a bar under
       the planar sensors, say) is the front reading the rules act on, and is gone
-      around. Posture changes are events too (STAND, STEP, CROUCH; rule ``B5``).
-      Without the height beams (``[sensors] extra_front = false``) B5 changes nothing.
+      around: each side reading is the nearest of the side sensor's own and of its
+      height beams' (:func:`~hexakit.iwa.heights.blocking_sides`, ``R1_foot`` at
+      0.04 m and ``R1_crouch`` at 0.16 m ...), so B1 follows a 9 cm bar or an overhang
+      from 0.13 m as it follows a wall, and R3 steps away from it. Posture changes are
+      events too (STAND, STEP, CROUCH; rule ``B5``); B5's settings are parameters
+      (``max_step_m``, ``hold_past_m`` ...: :class:`~hexakit.iwa.heights.HeightParams`).
+      Without the height beams (``[sensors] extra_front = false``, ``extra_sides =
+      false``) B5 changes nothing.
 """
 
 from __future__ import annotations
@@ -55,11 +61,20 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple
 
+import numpy as np
+
 from hexakit.errors import InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.boundary import follow_boundary, goal_direction_clear
 from hexakit.iwa.goal import goal_distance, heading_error
-from hexakit.iwa.heights import HeightParams, Posture, assess, forward_beams
+from hexakit.iwa.heights import (
+    HeightParams,
+    Posture,
+    assess,
+    blocking_sides,
+    check_heights,
+    forward_beams,
+)
 from hexakit.iwa.interface import ModeEvent, Observation
 from hexakit.iwa.limits import GAIT_LIMITS, WALKING
 from hexakit.iwa.paper import (
@@ -76,6 +91,7 @@ from hexakit.iwa.paper import (
 )
 
 FOLLOW = {"left": Mode.FOLLOW_LEFT, "right": Mode.FOLLOW_RIGHT}
+_HEIGHTS = HeightParams()
 
 _M = Mode
 _FOLLOWING = (_M.FOLLOW_LEFT, _M.FOLLOW_RIGHT)
@@ -127,9 +143,7 @@ class IWAParams(IWAPaperParams):
     Attributes
     ----------
     boundary_following, no_progress_escape, rear_aware_reversing, loop_detection, body_height : bool
-        The switches of B1-B5 (module docstring); B5's own settings are
-        :class:`~hexakit.iwa.heights.HeightParams`'.
-        The switches of B1, B2, B3 and B4 (module docstring). B4 needs B1.
+        The switches of B1-B5 (module docstring). B4 needs B1.
     follow_distance_m : float, m
         B1: side reading kept while following (0.35 m: between Dsmin and the range, about
         0.2 m of clearance).
@@ -180,6 +194,12 @@ class IWAParams(IWAPaperParams):
         B1: walking to the goal (R4) starts once facing it within this (10°); farther
         off the robot first turns in place, and R2 waits (turning in place approaches
         nothing): leaving a boundary, the front sweeps past its edge without a new hit.
+    look_ahead_m ... hold_past_m : float, m (``max_slope_deg``: deg)
+        B5's settings, ``look_ahead_m``, ``ground_tolerance_m``, ``max_slope_deg``,
+        ``max_step_m``, ``step_margin_m``, ``step_raise_m``, ``robot_top_m``,
+        ``crouched_top_m``, ``max_crouch_m``, ``crouch_margin_m``, ``hold_past_m``:
+        :class:`~hexakit.iwa.heights.HeightParams`' fields, documented and defaulted
+        there (their one home) and checked as there; :attr:`heights` gathers them.
     """
 
     boundary_following: bool = True
@@ -206,16 +226,35 @@ class IWAParams(IWAPaperParams):
     loop_min_travel_m: float = 1.0
     flip_turn_deg: float = 150.0
     face_goal_deg: float = 10.0
+    # B5: HeightParams' fields, their defaults HeightParams' own.
+    look_ahead_m: float = _HEIGHTS.look_ahead_m
+    ground_tolerance_m: float = _HEIGHTS.ground_tolerance_m
+    max_slope_deg: float = _HEIGHTS.max_slope_deg
+    max_step_m: float = _HEIGHTS.max_step_m
+    step_margin_m: float = _HEIGHTS.step_margin_m
+    step_raise_m: float = _HEIGHTS.step_raise_m
+    robot_top_m: float = _HEIGHTS.robot_top_m
+    crouched_top_m: float = _HEIGHTS.crouched_top_m
+    max_crouch_m: float = _HEIGHTS.max_crouch_m
+    crouch_margin_m: float = _HEIGHTS.crouch_margin_m
+    hold_past_m: float = _HEIGHTS.hold_past_m
 
     NON_NEGATIVE: ClassVar[tuple[str, ...]] = (
         *IWAPaperParams.NON_NEGATIVE,
         "leave_progress_m",
         "free_side_exit_deg",
+        *(n for n in HeightParams.names() if n not in HeightParams.POSITIVE),
     )
+
+    @property
+    def heights(self) -> HeightParams:
+        """B5's settings as a :class:`~hexakit.iwa.heights.HeightParams`."""
+        return HeightParams(**{n: getattr(self, n) for n in HeightParams.names()})
 
     def __post_init__(self) -> None:
         super().__post_init__()
         cls = type(self).__name__
+        check_heights(self, cls)
         if self.follow_steer_fraction > 1:
             raise InputError(f"{cls}.follow_steer_fraction must be <= 1")
         if self.follow_speed_mps > GAIT_LIMITS.max_vx_mps:
@@ -307,7 +346,8 @@ class IWA(PaperIWA):
     name: ClassVar[str] = "iwa"
     summary: ClassVar[str] = (
         "the Intelligent Walking Algorithm: the paper's rules plus boundary following, "
-        "no-progress escape, rear-aware reversing and loop detection, each switchable"
+        "no-progress escape, rear-aware reversing, loop detection and body height, "
+        "each switchable"
     )
     Params: ClassVar[type] = IWAParams
     params: IWAParams
@@ -327,7 +367,7 @@ class IWA(PaperIWA):
     def reset(self) -> None:
         """Forget the run (modes, events, and B5's posture)."""
         super().reset()
-        self.heights = HeightParams()
+        self.heights = self.params.heights
         self.posture = Posture(self.heights)
 
     def _new_memory(self) -> ExtendedMemory:
@@ -347,30 +387,35 @@ class IWA(PaperIWA):
         )
 
     def _read_heights(self, obs: Observation) -> Observation:
-        """B5: what is ahead, the posture for it, and the front reading the rules get."""
-        if "front" not in obs.sensor_names or all(s.planar for s in obs.sensors):
+        """B5: what is ahead, the posture for it, and the readings the rules get: the
+        front's, and each side's nearest blocking beam (:func:`blocking_sides`)."""
+        if not obs.sensors or all(s.planar for s in obs.sensors):
             return obs  # no height beams: nothing to read
+        distances = blocking_sides(obs.distances, obs.sensors)
         beams = forward_beams(
             obs.sensor_names, obs.distances, obs.sensors, self.posture.height_offset_m()
         )
-        ahead = assess(beams, self.heights)
-        before = self.posture.kind
-        change = self.posture.update(ahead, obs.pose)
-        if change is not None:
-            rule = {"step": "B5 low", "crouch": "B5 overhang", "stand": "B5 past"}[change[0]]
-            self.events.append(
-                ModeEvent(obs.time_s, before.upper(), change[0].upper(), f"{rule}: {change[1]}")
-            )
-        i = obs.sensor_names.index("front")
-        front = float(obs.distances[i])
-        if ahead.kind == "ground":
-            front = obs.sensors[i].range_m  # rising ground: walk on
-        elif not self.posture.passable(ahead):
-            front = min(front, ahead.distance_m)  # what the body would hit: go around
-        if front == float(obs.distances[i]):
+        if "front" in obs.sensor_names and any(b.name != "front" for b in beams):
+            ahead = assess(beams, self.heights)
+            before = self.posture.kind
+            change = self.posture.update(ahead, obs.pose)
+            if change is not None:
+                rule = {"step": "B5 low", "crouch": "B5 overhang", "stand": "B5 past"}
+                self.events.append(
+                    ModeEvent(
+                        obs.time_s,
+                        before.upper(),
+                        change[0].upper(),
+                        f"{rule[change[0]]}: {change[1]}",
+                    )
+                )
+            i = obs.sensor_names.index("front")
+            if ahead.kind == "ground":
+                distances[i] = obs.sensors[i].range_m  # rising ground: walk on
+            elif not self.posture.passable(ahead):
+                distances[i] = min(distances[i], ahead.distance_m)  # what the body would hit
+        if np.array_equal(distances, obs.distances):
             return obs
-        distances = obs.distances.copy()
-        distances[i] = front
         return dataclasses.replace(obs, distances=distances)
 
     def _handler(self, mode: Mode) -> Callable[[Observation], Decision]:

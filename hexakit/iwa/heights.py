@@ -37,16 +37,22 @@ Each decision needs proof from a free beam, so what the beams cannot tell apart 
 keeps that posture (:class:`Posture`) until its centre is ``hold_past_m`` beyond where
 it first saw the obstacle, since the beams lose sight of what passes under them.
 
+What is blocked is gone round by boundary following on the side sensors, which are
+level at 0.10 m and miss a 9 cm bar or an overhang from 0.13 m; the side height beams
+see them, and :func:`blocking_sides` gives each side the nearest of its beams' hits.
+
 Heights are metres above the ground under the robot, distances metres along the body's
 x axis (REP 103), angles radians (``max_slope_deg`` at this edge).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import itertools
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -141,16 +147,40 @@ class HeightParams:
     crouch_margin_m: float = 0.0
     hold_past_m: float = 0.45
 
+    POSITIVE: ClassVar[tuple[str, ...]] = ("look_ahead_m", "max_slope_deg", "robot_top_m")
+    """The settings that must be > 0; every other one may be 0 (a margin of none, no
+    raise, no crouch, no hold)."""
+
     def __post_init__(self) -> None:
-        for name, v in vars(self).items():
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                raise InputError(f"HeightParams.{name} must be a finite number, got {v!r}")
-            if v < 0 or (v == 0 and name in ("look_ahead_m", "max_slope_deg", "robot_top_m")):
-                raise InputError(f"HeightParams.{name} must be positive, got {v!r}")
-        if not self.max_slope_deg < 60.0:
-            raise InputError(
-                f"HeightParams.max_slope_deg must be below 60, got {self.max_slope_deg}"
-            )
+        check_heights(self, "HeightParams")
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The settings' names, in order (what ``iwa`` takes as its own parameters)."""
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+
+def check_heights(p: object, owner: str) -> None:
+    """Raise :class:`~hexakit.errors.InputError` unless ``p``'s :class:`HeightParams`
+    settings (attributes of those names) are allowed; ``owner`` names them in the message
+    (``HeightParams``, or ``IWAParams``, which carries them as parameters of ``iwa``)."""
+    values = {name: getattr(p, name) for name in HeightParams.names()}
+    for name, v in values.items():
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise InputError(f"{owner}.{name} must be a finite number, got {v!r}")
+        if name in HeightParams.POSITIVE and not v > 0:
+            raise InputError(f"{owner}.{name} must be a positive number, got {v!r}")
+        if v < 0:
+            raise InputError(f"{owner}.{name} must be a number >= 0, got {v!r}")
+    if not values["max_slope_deg"] < 60.0:
+        raise InputError(
+            f"{owner}.max_slope_deg must be below 60 (deg), got {values['max_slope_deg']}"
+        )
+    if values["crouched_top_m"] > values["robot_top_m"]:
+        raise InputError(
+            f"{owner}.crouched_top_m must be at most robot_top_m = {values['robot_top_m']} m "
+            f"(crouching does not raise the robot's top), got {values['crouched_top_m']}"
+        )
 
 
 def forward_beams(
@@ -179,6 +209,47 @@ def forward_beams(
         for s in sensors
         if s.name in index and abs(s.bearing_rad) <= FORWARD_BEARING_RAD
     ]
+
+
+def blocking_sides(distances: FloatArray, sensors: tuple[SensorInfo, ...]) -> FloatArray:
+    """The readings with each side sensor's the nearest of its own and of its height beams'.
+
+    A side sensor is a planar sensor that does not look ahead (its bearing more than
+    :data:`FORWARD_BEARING_RAD` off the body's +x); its height beams are the level,
+    non-planar beams on its mount looking where it looks (``hexakit.world.sensors``'
+    ``side_extras``: ``R1_foot``, ``R1_crouch`` ...). They sit at the heights of what
+    the robot can neither step over nor crouch under, so whatever one of them sees is a
+    boundary: the reading boundary following and the side rules act on is the nearest
+    hit of the three. A beam reading its range sees nothing and changes nothing. The
+    forward beams are :func:`assess`'s, not merged here.
+
+    ``distances`` are in the order of ``sensors``; a new array is returned.
+    """
+    out = np.array(distances, dtype=np.float64)
+    for i, j in side_beam_pairs(sensors):
+        if distances[j] < sensors[j].range_m * (1.0 - 1e-6):
+            out[i] = min(out[i], float(distances[j]))
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def side_beam_pairs(sensors: tuple[SensorInfo, ...]) -> tuple[tuple[int, int], ...]:
+    """(side sensor, one of its height beams) index pairs among ``sensors``
+    (:func:`blocking_sides`); computed once per layout."""
+    pairs = []
+    for i, s in enumerate(sensors):
+        if not s.planar or abs(s.bearing_rad) <= FORWARD_BEARING_RAD:
+            continue
+        for j, b in enumerate(sensors):
+            if (
+                not b.planar
+                and abs(b.tilt_rad) < 1e-9
+                and math.isclose(b.x_m, s.x_m, abs_tol=1e-9)
+                and math.isclose(b.y_m, s.y_m, abs_tol=1e-9)
+                and abs(math.remainder(b.bearing_rad - s.bearing_rad, math.tau)) < 1e-9
+            ):
+                pairs.append((i, j))
+    return tuple(pairs)
 
 
 def _hit_point(b: Beam) -> tuple[float, float]:

@@ -46,6 +46,43 @@ below a free ``front_foot`` → step over; hits above a free ``front_crouch`` (`
 ``front_up``) → crouch under; ``front`` or ``front_foot`` and ``front_high`` together → a wall,
 go around. On flat ground every extra beam reads its range, so a controller that knows
 nothing of them (and takes a reading below the range for an obstacle) sees nothing there.
+
+What the robot must go round, at its sides (beyond the paper; :func:`side_extras`,
+``[sensors] extra_sides = true``). Going round is boundary following on the side
+sensors, level at 0.10 m. What the front beams find blocked but which lies wholly below
+0.10 m (a 9 cm bar: too high to step over, and the body meets it) or wholly above it (an
+overhang from 0.13 m: too low to crouch under) they do not see: the robot turns away from
+it, has nothing to follow, and turns back into it. So each side sensor ``X`` (R1 ... L3)
+gets two more level beams on its own mount and cone, as far as it looks:
+
+============  =======  ============================================================
+name          height   a hit is something the robot can neither ...
+============  =======  ============================================================
+``X_foot``    0.04 m   ... step over: it stands at least 4 cm tall, and the front
+                       proves a step only below ``front_foot``, at that height
+``X_crouch``  0.16 m   ... crouch under: it reaches down to 0.16 m, into the
+                       crouched robot's top (0.1596 m), as ``front_crouch`` tells
+============  =======  ============================================================
+
+Why these heights. They are the heights of the front's proofs, so the sides see exactly
+what the front's rules refuse: a boundary the front turns away from is one the sides can
+follow, and nothing the robot would step over (the 2 cm bar of ``low-bar``) or crouch
+under (the table from 0.163 m) is followed as a wall. With ``X`` at 0.10 m between them,
+an obstacle whose z-range holds 0.04, 0.10 or 0.16 m is seen; one that holds none of
+them is below 0.04 m (stepped over), from above 0.16 m (crouched under, or over the
+standing robot's 0.166 m), or a slab thinner than 6 cm floating between two beams (the
+layout's gap: the front finds it blocked and the sides miss it). Not the body band's own
+heights: the band moves with the posture (1 cm up stepping, 1.5 cm down crouching) and
+its bottom, the plate at 0.09 m, would miss the 5-9 cm bars the legs cannot step over.
+Level, not tilted, because boundary following needs a distance in the plane: a level
+beam's reading is one. The reading a controller follows on side ``X`` is the nearest of
+``X``, ``X_foot`` and ``X_crouch`` that see something (``iwa``'s B5,
+:func:`hexakit.iwa.heights.blocking_sides`); a controller that knows nothing of them
+reads ``X`` alone, as the paper does.
+
+Their limit: a level beam 4 cm up meets the ground where it rises 4 cm within the beam,
+relative to the body (a ramp seen at 45°, ±2 cm bumps, a rolled body: 2° drops a beam
+3.5 cm at 1 m), and the robot then keeps its distance from that ground as from a wall.
 """
 
 from __future__ import annotations
@@ -66,11 +103,15 @@ FloatArray = NDArray[np.float64]
 __all__ = [
     "FRONT_CROUCH_M",
     "FRONT_FOOT_M",
+    "FRONT_HEIGHT_BEAMS",
     "FRONT_HIGH_M",
     "FRONT_LOW_TILT",
     "FRONT_UP_TILT",
     "GROUND",
+    "HEIGHT_BEAMS",
     "NOTHING",
+    "SIDE_HEIGHT_BEAMS",
+    "SIDE_SENSORS",
     "BeamRays",
     "BodyRays",
     "ProximityReading",
@@ -80,12 +121,23 @@ __all__ = [
     "body_rays",
     "front_extras",
     "paper_layout",
+    "side_extras",
     "world_rays",
 ]
 
-HEIGHT_BEAMS = ("front_low", "front_foot", "front_crouch", "front_high", "front_up")
-"""The names of the extra front beams (:func:`front_extras`): they read heights, so the
-planar consumers of the readings (a map, boundary following) leave them out."""
+SIDE_SENSORS = ("R1", "R2", "R3", "L1", "L2", "L3")
+"""The paper's side sensors, the mounts :func:`side_extras` adds its beams to."""
+SIDE_BEAM_KINDS = ("foot", "crouch")
+"""The side height beams of one side sensor ``X`` are ``X_foot`` and ``X_crouch``."""
+FRONT_HEIGHT_BEAMS = ("front_low", "front_foot", "front_crouch", "front_high", "front_up")
+"""The names of the extra front beams (:func:`front_extras`)."""
+SIDE_HEIGHT_BEAMS = tuple(f"{s}_{k}" for s in SIDE_SENSORS for k in SIDE_BEAM_KINDS)
+"""The names of the side height beams (:func:`side_extras`): ``R1_foot``, ``R1_crouch``,
+``R2_foot`` ... ``L3_crouch``."""
+HEIGHT_BEAMS = FRONT_HEIGHT_BEAMS + SIDE_HEIGHT_BEAMS
+"""Every height beam's name (:func:`front_extras`, :func:`side_extras`): they read
+heights, so the planar consumers of the readings (a map, boundary following, the
+readings figure) leave them out."""
 FRONT_LOW_TILT = math.radians(10.0)
 """``front_low``'s tilt (rad, down): from 0.10 m it meets flat ground 0.58 m ahead, beyond
 the IWA's Dmin plus its hysteresis (0.53 m), so on flat ground it never reads nearer
@@ -255,6 +307,38 @@ def front_extras(
         beam("front_crouch", crouch_height, range_m),
         beam("front_high", high_height, range_m),
         beam("front_up", height, range_m, up_tilt),
+    )
+
+
+def side_extras(
+    geometry: HexapodGeometry,
+    *,
+    range_m: float = 1.0,
+    beam_width: float = math.radians(45.0),
+    rays: int = 5,
+    noise_std_m: float = 0.0,
+    foot_height: float = FRONT_FOOT_M,
+    crouch_height: float = FRONT_CROUCH_M,
+) -> tuple[SensorMount, ...]:
+    """Two level beams on each side sensor's mount and cone (the module's second table):
+    ``X_foot`` at ``foot_height`` and ``X_crouch`` at ``crouch_height`` for X in R1, R2,
+    R3, L1, L2, L3, in that order, each looking where ``X`` looks, as far.
+
+    What either sees is something the robot can neither step over (it stands at least
+    ``foot_height`` tall, and the front proves a step only below that) nor crouch under
+    (it reaches down to ``crouch_height``, where the crouched robot's top is): the side
+    readings a controller follows are the nearest of ``X``, ``X_foot`` and ``X_crouch``.
+    """
+    if not 0.0 < foot_height < crouch_height:
+        raise InputError(
+            "side_extras: need 0 < foot_height < crouch_height (m), got "
+            f"{foot_height!r} and {crouch_height!r}"
+        )
+    sides = [m for m in paper_layout(geometry) if m.name in SIDE_SENSORS]
+    return tuple(
+        SensorMount(f"{m.name}_{kind}", m.x, m.y, m.yaw, h, range_m, beam_width, rays, noise_std_m)
+        for m in sides
+        for kind, h in zip(SIDE_BEAM_KINDS, (foot_height, crouch_height), strict=True)
     )
 
 
