@@ -430,9 +430,9 @@ class Simulation:
         )
         """The body's current z-extent (z_low, z_high), m, world frame (:func:`body_band`)."""
         self.world.set_robot_band(*self.robot_band)
-        self._beam_pose = (float(rest.height_m) - self.geometry.standing_height, *self._attitude)
-        """The sensors ride on the body: its height offset above the local ground (m), roll
-        and pitch (rad), as the last contact found them."""
+        self._beam_pose = (self._beam_offset(float(rest.z_m), self.world.pose), *self._attitude)
+        """The sensors ride on the body: its height offset (m) as the sensors take it (see
+        :meth:`_beam_offset`), roll and pitch (rad), as the last contact found them."""
         self.command = MotionCommand.stop()
         self.readings = self.sensors.distances(self.world, *self._beam_pose)
         self.tick = 0
@@ -454,6 +454,15 @@ class Simulation:
         """Rows to reserve for the log: the whole run, up to two simulated hours (a longer
         run grows its columns as it goes, rather than reserve gigabytes up front)."""
         return min(self._expected_ticks(), MAX_RESERVED_TICKS)
+
+    def _beam_offset(self, z_m: float, centre: tuple[float, float, float]) -> float:
+        """The sensors' height offset (m): how far the body origin, at world height
+        ``z_m``, stands above its standing height over the terrain under ``centre``
+        (x, y, yaw: world frame). The sensors place a beam at that terrain height +
+        the mount's height + this offset, so a body raised onto a bar by its feet
+        carries its beams up with it."""
+        terrain = float(np.asarray(self.world.terrain.height_at(centre[0], centre[1])))
+        return z_m - terrain - self.geometry.standing_height
 
     def _observe(self) -> Observation:
         sc = self.scenario
@@ -529,9 +538,10 @@ class Simulation:
         # last tick's twist carried on: the odometry below needs the rest to make the move).
         pose = self.world.pose
         mx, my, mth = twist_displacement(*self._twist, cfg.gait_dt_s)
+        centre = (*to_world_xy(mx, my, pose), pose[2] + mth)
         rest = _rest(  # rest_on_ground on checked arrays; the margin is the log's to compute
             feet,
-            np.array([*to_world_xy(mx, my, pose), pose[2] + mth]),
+            np.array(centre),
             self._ground_height,
             np.array(self._attitude[0]),
             np.array(self._attitude[1]),
@@ -545,7 +555,7 @@ class Simulation:
             self.geometry, float(rest.z_m), *self._attitude, robot_points(res.theta, self.geometry)
         )
         self.world.set_robot_band(*self.robot_band)  # what the body can hit: its height band
-        self._beam_pose = (float(rest.height_m) - self.geometry.standing_height, *self._attitude)
+        self._beam_pose = (self._beam_offset(float(rest.z_m), centre), *self._attitude)
         both = support & self._support_prev
         if both.sum() >= 2:
             # In the heading frame (level): the body's planar motion, whatever its tilt.

@@ -9,6 +9,9 @@ that moves them on purpose updates these numbers and says why:
   not the gait's flags: 63.29 → 64.38 s), and ``multi`` gained a 2 cm bar that the robot
   steps over with its body raised (64.45 s; a foot on the bar shifts the support for a
   moment, hence the small least margin, 0.7 mm).
+- issue 11, the sensors on a raised body: the beams ride with the body (its height above
+  the terrain under its centre), no longer with its height above the feet's ground, so
+  with its feet on the bar the body's beams are 2 cm higher than before (64.45 → 64.84 s).
 """
 
 from __future__ import annotations
@@ -22,28 +25,28 @@ METRICS_BEFORE = {
     "scenario": "multi",
     "controller": "iwa",
     "stop_reason": "goal",
-    "sim_time_s": 64.45,
+    "sim_time_s": 64.84,
     "reached_goal": True,
-    "time_to_goal_s": 64.45,
-    "path_length_m": 5.027486,
+    "time_to_goal_s": 64.84,
+    "path_length_m": 5.037507,
     "collisions": 0,
-    "min_clearance_m": 0.056087,
+    "min_clearance_m": 0.055613,
     "min_stability_margin_m": 0.000702,
-    "rms_tracking_error_deg": 0.482197,
+    "rms_tracking_error_deg": 0.480382,
     "max_penetration_m": 0.0,
 }
 #: x, y, z [m], roll, pitch, yaw [rad] at the end, world frame.
 FINAL_POSE_BEFORE = [
-    4.2511021125599,
-    0.00845902527229466,
-    0.10999506941071394,
-    1.606716248355147e-05,
-    -5.075353581833548e-05,
-    -0.03383639018684377,
+    4.25016881901954,
+    0.007707399184111421,
+    0.10999667561223926,
+    -1.2692846230281637e-05,
+    -4.728270825238241e-05,
+    -0.0310084669681463,
 ]
-MIN_CLEARANCE_BEFORE_M = 0.05608693952270766
-MIN_MARGIN_BEFORE_M = 0.000702379608757062
-FINAL_JOINT_SUM_BEFORE_RAD = -9.397752764983913
+MIN_CLEARANCE_BEFORE_M = 0.05561296730003035
+MIN_MARGIN_BEFORE_M = 0.0007023796087570096
+FINAL_JOINT_SUM_BEFORE_RAD = -8.873667244269619
 
 
 def test_multi_as_before_the_rework() -> None:
