@@ -36,10 +36,10 @@ from hexakit.kinematics.leg import (
     _ik_angles,
     _leg_fk,
     _leg_ik_reach,
+    _leg_points,
     _reach_terms,
     _solvable,
     _unreachable_message,
-    leg_points,
 )
 
 FloatArray = NDArray[np.float64]
@@ -161,11 +161,20 @@ def leg_to_body(points: ArrayLike, geometry: HexapodGeometry) -> FloatArray:
     is accepted too.
     """
     pl = np.asarray(points, dtype=np.float64)
-    mounts, c, s = _mount_terms(geometry)
     if pl.ndim >= 3 and pl.shape[-3:-1] != (6, 3) and pl.shape[-3] == 6:
-        c, s, mounts = c[:, None], s[:, None], mounts[:, None, :]
-    else:
-        pl = as_float_array(pl, "points", "leg_to_body", (6, 3))
+        return _leg_to_body_points(pl, geometry)
+    pl = as_float_array(pl, "points", "leg_to_body", (6, 3))
+    mounts, c, s = _mount_terms(geometry)
+    return _leg_to_body(pl, mounts, c, s)
+
+
+def _leg_to_body_points(pl: FloatArray, geometry: HexapodGeometry) -> FloatArray:
+    """:func:`leg_to_body` of ``(..., 6, k, 3)`` points (k per leg), no checks."""
+    mounts, c, s = _mount_terms(geometry)
+    return _leg_to_body(pl, mounts[:, None, :], c[:, None], s[:, None])
+
+
+def _leg_to_body(pl: FloatArray, mounts: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
     out = np.empty(np.broadcast_shapes(pl.shape, mounts.shape))
     out[..., 0] = c * pl[..., 0] - s * pl[..., 1]
     out[..., 1] = s * pl[..., 0] + c * pl[..., 1]
@@ -279,8 +288,7 @@ def robot_points(
     world frame (or the body frame when ``pose`` is None). This is what a 3D view draws.
     """
     qa = as_float_array(q, "q", "robot_points", (6, 3))
-    pts = np.stack([leg_points(qa[..., i, :], leg) for i, leg in enumerate(geometry.legs)], axis=-3)
-    body = leg_to_body(pts, geometry)
+    body = _leg_to_body_points(_leg_points(qa, *_links(geometry)), geometry)
     if pose is None:
         return body
     shape = body.shape

@@ -67,6 +67,7 @@ then applied to first order (its error, the turn squared times a leg's reach, is
 1e-8 m)."""
 
 _TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
+_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])  # the cross product's index cycles
 
 
 class Rest(NamedTuple):
@@ -96,36 +97,63 @@ class Rest(NamedTuple):
 
 def _facet(d: FloatArray, com_xy: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     """The lower-hull facet of the points ``d`` (..., 6, 3) met by the vertical through
-    ``com_xy`` (..., 2): its plane z = A·x + B·y + C as (A, B, C), each (...)."""
+    ``com_xy`` (..., 2): its plane z = A·x + B·y + C as (A, B, C), each (...).
+
+    Every triple of feet (20) at once: with a = p_j − p_i and b = p_k − p_i, the normal
+    n = a × b gives A = −n_x / n_z and B = −n_y / n_z (n_z is the triangle's doubled
+    area seen from above)."""
     x, y, z = d[..., 0], d[..., 1], d[..., 2]
-    i, j, k = _TRIPLES.T
-    x0, y0, z0 = x[..., i], y[..., i], z[..., i]  # (..., 20): every triple of feet
-    ax, ay, az = x[..., j] - x0, y[..., j] - y0, z[..., j] - z0
-    bx, by, bz = x[..., k] - x0, y[..., k] - y0, z[..., k] - z0
-    nz = ax * by - ay * bx  # the normal (a × b); nz is the triangle's doubled area from above
+    tri = d[..., _TRIPLES, :]  # (..., 20, 3, 3): every triple of feet
+    p0 = tri[..., 0, :]
+    ab = tri[..., 1:, :] - p0[..., None, :]  # (..., 20, 2, 3): a and b
+    a, b = ab[..., 0, :], ab[..., 1, :]
+    # a × b, all three components in one product: (a_y b_z − a_z b_y, a_z b_x − a_x b_z,
+    # a_x b_y − a_y b_x).
+    n = a[..., _NEXT] * b[..., _AFTER] - a[..., _AFTER] * b[..., _NEXT]
+    nz = n[..., 2]
     flat = np.abs(nz) > 1e-12  # the triple spans an area seen from above
     nz = np.where(flat, nz, 1.0)
-    A, B = -(ay * bz - az * by) / nz, -(az * bx - ax * bz) / nz
-    C = z0 - A * x0 - B * y0
+    abc = np.empty(n.shape)  # (..., 20, 3): the plane (A, B, C) of every triple
+    np.divide(np.negative(n[..., :2]), nz[..., None], out=abc[..., :2])
+    A, B, C = abc[..., 0], abc[..., 1], abc[..., 2]
+    x0, y0 = p0[..., 0], p0[..., 1]
+    np.subtract(p0[..., 2], A * x0, out=C)
+    C -= B * y0
     # Every foot on or above the plane: a facet of the lower hull.
     plane_z = A[..., None] * x[..., None, :] + B[..., None] * y[..., None, :] + C[..., None]
-    lower = flat & np.all(z[..., None, :] >= plane_z - 1e-9, axis=-1)
+    plane_z -= 1e-9
+    lower = flat & (z[..., None, :] >= plane_z).all(axis=-1)
     # Barycentric coordinates of the COM in the triple's triangle (seen from above).
+    ax, ay, bx, by = a[..., 0], a[..., 1], b[..., 0], b[..., 1]
     rx, ry = com_xy[..., 0:1] - x0, com_xy[..., 1:2] - y0
-    u = (rx * by - ry * bx) / nz
-    v = (ax * ry - ay * rx) / nz
-    inside = np.minimum(np.minimum(u, v), 1.0 - u - v)  # >= 0 inside the triangle
+    u = rx * by - ry * bx
+    u /= nz
+    v = ax * ry - ay * rx
+    v /= nz
+    inside = 1.0 - u - v  # >= 0 inside the triangle, with u and v
+    np.minimum(np.minimum(u, v), inside, out=inside)
     # The facet under the COM; if the COM is outside every one (the body would tip),
     # the lower facet it is nearest.
-    best = np.argmax(np.where(lower, inside, -np.inf), axis=-1)[..., None, None]
-    abc = np.take_along_axis(np.stack([A, B, C], axis=-1), best, axis=-2)[..., 0, :]
+    inside[~lower] = -np.inf
+    best = _pick(abc, inside.argmax(axis=-1))
     found = lower.any(axis=-1)
+    if found.all():
+        return best[..., 0], best[..., 1], best[..., 2]
     lowest = z.min(axis=-1)  # no facet at all (feet collinear): level, on the lowest foot
     return (
-        np.where(found, abc[..., 0], 0.0),
-        np.where(found, abc[..., 1], 0.0),
-        np.where(found, abc[..., 2], lowest),
+        np.where(found, best[..., 0], 0.0),
+        np.where(found, best[..., 1], 0.0),
+        np.where(found, best[..., 2], lowest),
     )
+
+
+def _pick(rows: FloatArray, index: NDArray[np.intp]) -> FloatArray:
+    """``rows[..., index[...], :]``: one row (..., k) of ``rows`` (..., n, k) per batch entry."""
+    if index.ndim == 0:
+        return np.asarray(rows[index])
+    flat = rows.reshape(-1, *rows.shape[-2:])
+    picked = flat[np.arange(len(flat)), index.reshape(-1)]
+    return np.asarray(picked.reshape(*index.shape, rows.shape[-1]))
 
 
 def _heading_points(
@@ -136,12 +164,16 @@ def _heading_points(
     R = rotation_rpy(roll, pitch, np.zeros_like(roll))
     f = np.einsum("...ij,...kj->...ki", R, feet)
     c, s = np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
-    # One question to the ground: the six feet and, last, the body centre.
-    fx = np.concatenate([f[..., 0], np.zeros_like(f[..., :1, 0])], axis=-1)
-    fy = np.concatenate([f[..., 1], np.zeros_like(f[..., :1, 1])], axis=-1)
+    # One question to the ground: the six feet and, last, the body centre (0, 0).
+    fxy = np.zeros((*f.shape[:-2], 2, 7))
+    fxy[..., 0, :6] = f[..., 0]
+    fxy[..., 1, :6] = f[..., 1]
+    fx, fy = fxy[..., 0, :], fxy[..., 1, :]
     wx = pose[..., 0:1] + c * fx - s * fy
     wy = pose[..., 1:2] + s * fx + c * fy
-    g = np.broadcast_to(np.asarray(ground(wx, wy), dtype=np.float64), wx.shape)
+    g = np.asarray(ground(wx, wy), dtype=np.float64)
+    if g.shape != wx.shape:
+        g = np.broadcast_to(g, wx.shape)
     return f, g[..., :6], g[..., 6], R
 
 
@@ -240,14 +272,15 @@ def _rest(
     Without ``with_margin`` the margin is NaN (the sim computes it for the whole log)."""
     for i in range(REST_ITERATIONS + 1):
         f, g, below, R = _heading_points(feet, pa, roll, pitch, ground)
-        d = np.concatenate([f[..., :2], (f[..., 2] - g)[..., None]], axis=-1)
+        d = f.copy()  # (x, y, z − g): the feet's heights above the ground under them
+        d[..., 2] -= g
         com_xy = (R @ com)[..., :2]
         A, B, C = _facet(d, com_xy)
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
         Rn = rotation_rpy(-B, A, np.zeros_like(A)) @ R
         pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
         roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
-        if i == REST_ITERATIONS or max(np.max(np.abs(A)), np.max(np.abs(B))) < REST_LINEAR_RAD:
+        if i == REST_ITERATIONS or max(np.abs(A).max(), np.abs(B).max()) < REST_LINEAR_RAD:
             break
     # The last turn is small: to first order it lowers each point d by its height above
     # the facet's plane (the error is the turn squared times the leg's reach, < 1e-8 m),
@@ -257,8 +290,15 @@ def _rest(
     support = clearance <= tolerance_m
     z = -C
     wx, wy = -B[..., None], A[..., None]
-    f = f + np.stack([wy * f[..., 2], -wx * f[..., 2], wx * f[..., 1] - wy * f[..., 0]], axis=-1)
-    com_xy = com_xy + np.stack([A * com[2], B * com[2]], axis=-1)
+    turn = np.empty(f.shape)  # ω × f
+    np.multiply(wy, f[..., 2], out=turn[..., 0])
+    np.multiply(-wx, f[..., 2], out=turn[..., 1])
+    np.subtract(wx * f[..., 1], wy * f[..., 0], out=turn[..., 2])
+    f += turn
+    shift = np.empty(com_xy.shape)
+    np.multiply(A, com[2], out=shift[..., 0])
+    np.multiply(B, com[2], out=shift[..., 1])
+    com_xy = com_xy + shift
     margin = (
         np.asarray(stability_margin(f[..., :2], support, com_xy))
         if with_margin

@@ -132,18 +132,26 @@ def leg_points(q: ArrayLike, geometry: LegGeometry) -> FloatArray:
         origins of DH frames 0...3.
     """
     qa = as_float_array(q, "q", "leg_points", (3,))
-    t1, t2, t3 = qa[..., 0], qa[..., 1], qa[..., 2]
-    c1, s1 = np.cos(t1), np.sin(t1)
-    r_femur = np.full_like(t1, geometry.coxa)
-    r_knee = r_femur + geometry.femur * np.cos(t2)
-    z_knee = geometry.femur * np.sin(t2)
-    r_foot = r_knee + geometry.tibia * np.cos(t2 + t3)
-    z_foot = z_knee + geometry.tibia * np.sin(t2 + t3)
+    return _leg_points(qa, geometry.coxa, geometry.femur, geometry.tibia)
+
+
+def _leg_points(qa: FloatArray, lc: Links, lf: Links, lt: Links) -> FloatArray:
+    """:func:`leg_points` on a validated ``(..., 3)`` float array, no checks; the link
+    lengths broadcast as in :func:`_leg_fk` (the six legs of a robot in one call)."""
+    t2 = qa[..., 1]
+    t23 = t2 + qa[..., 2]
+    r = np.empty((*qa.shape[:-1], 3))  # distance from the coxa axis: femur joint, knee, foot
+    z = np.empty_like(r)
+    r[..., 0] = lc
+    np.add(lc, lf * np.cos(t2), out=r[..., 1])
+    np.add(r[..., 1], lt * np.cos(t23), out=r[..., 2])
+    z[..., 0] = 0.0
+    np.multiply(lf, np.sin(t2), out=z[..., 1])
+    np.add(z[..., 1], lt * np.sin(t23), out=z[..., 2])
     pts = np.zeros((*qa.shape[:-1], 4, 3))
-    for k, (r, z) in enumerate(((r_femur, 0.0), (r_knee, z_knee), (r_foot, z_foot)), start=1):
-        pts[..., k, 0] = c1 * r
-        pts[..., k, 1] = s1 * r
-        pts[..., k, 2] = z
+    np.multiply(np.cos(qa[..., 0:1]), r, out=pts[..., 1:, 0])
+    np.multiply(np.sin(qa[..., 0:1]), r, out=pts[..., 1:, 1])
+    pts[..., 1:, 2] = z
     return pts
 
 

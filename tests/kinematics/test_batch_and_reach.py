@@ -16,7 +16,10 @@ from hexakit.kinematics import (
     robot_fk,
     robot_ik,
     robot_ik_reach,
+    robot_points,
 )
+from hexakit.kinematics.body import leg_to_body
+from hexakit.kinematics.leg import leg_points
 
 ROBOT = phantomx()
 #: The PhantomX with unlike legs: the middle pair longer (the one-call path with (6,) links).
@@ -43,6 +46,19 @@ def test_batched_fk_equals_single_calls(q: np.ndarray, robot: HexapodGeometry) -
     batch = robot_fk(q, robot)
     single = np.stack([robot_fk(qi, robot) for qi in q])
     np.testing.assert_array_equal(batch, single)
+
+
+@given(angles, ROBOTS)
+def test_robot_points_of_six_legs_in_one_call_equal_each_leg_alone(
+    q: np.ndarray, robot: HexapodGeometry
+) -> None:
+    """robot_points solves the six legs (and N robots) in one call; each leg alone, with
+    its own lengths, is the reference."""
+    batch = robot_points(q, robot)
+    for n in range(len(q)):
+        legs = np.stack([leg_points(q[n, i], leg) for i, leg in enumerate(robot.legs)])
+        np.testing.assert_array_equal(batch[n], leg_to_body(legs, robot))
+        np.testing.assert_array_equal(robot_points(q[n], robot), batch[n])
 
 
 @given(offsets, ROBOTS)
