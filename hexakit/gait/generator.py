@@ -95,8 +95,12 @@ from hexakit.gait.command import (
 )
 from hexakit.gait.tables import TRIPOD, GaitError, GaitTable
 from hexakit.geometry import HexapodGeometry
-from hexakit.kinematics.body import _body_to_leg, body_to_leg, neutral_feet, rotation_rpy
-from hexakit.kinematics.leg import _leg_ik
+from hexakit.kinematics.body import (
+    neutral_feet,
+    robot_ik_reach,
+    robot_within_limits,
+    rotation_rpy,
+)
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
 
@@ -301,15 +305,10 @@ class GaitGenerator:
     def __post_init__(self) -> None:
         self._neutral = neutral_feet(self.geometry)
         self._ground_z = float(self._neutral[0, 2])
-        lo = np.array([abs(g.femur - g.tibia) for g in self.geometry.legs])
         hi = np.array([g.femur + g.tibia for g in self.geometry.legs])
-        m = self.config.reach_margin * hi
-        self._coxa = np.array([g.coxa for g in self.geometry.legs])
-        self._neutral_leg = body_to_leg(self._neutral, self.geometry)
-        self._reach_sq = ((lo + m) ** 2, (hi - m) ** 2)
-        lim = np.stack([g.limits for g in self.geometry.legs])  # (6, 3, 2)
-        self._lim_lo = lim[..., 0] + self.config.limit_margin_rad
-        self._lim_hi = lim[..., 1] - self.config.limit_margin_rad
+        self._reach_margin_m = self.config.reach_margin * hi  # (6,), metres
+        # The joints a leg is given when its target is out of its (narrowed) reach.
+        self._neutral_q = robot_ik_reach(self._neutral, self.geometry)[0]
         sets = self.config.table.stance(np.linspace(0.0, 1.0, 240, endpoint=False))
         self._stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
@@ -400,13 +399,13 @@ class GaitGenerator:
     def _feasible(self, p_walk: FloatArray, pose: FloatArray | None = None) -> BoolArray:
         """(..., 6) True where a walking-frame foot is within reach and limits (with margins)."""
         p_body = p_walk if pose is None else self._to_body(p_walk, pose)
-        p_leg = _body_to_leg(p_body, self.geometry)
-        L_sq = (np.hypot(p_leg[..., 0], p_leg[..., 1]) - self._coxa) ** 2 + p_leg[..., 2] ** 2
-        ok: BoolArray = (L_sq >= self._reach_sq[0]) & (L_sq <= self._reach_sq[1])
-        safe = p_leg if ok.all() else np.where(ok[..., None], p_leg, self._neutral_leg)
-        q = self._ik(safe)
-        ok &= np.all((q >= self._lim_lo) & (q <= self._lim_hi), axis=-1)
-        return ok
+        return robot_ik_reach(
+            p_body,
+            self.geometry,
+            reach_margin_m=self._reach_margin_m,
+            check_limits=True,
+            limit_margin_rad=self.config.limit_margin_rad,
+        )[1]
 
     def _neutral_stroke(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
@@ -814,20 +813,11 @@ class GaitGenerator:
     ) -> tuple[FloatArray, FloatArray, BoolArray]:
         """Body-frame feet, their joint angles, and which are reachable with margins."""
         body = feet_walk if not pose.any() else self._to_body(feet_walk, pose)
-        p_leg = _body_to_leg(body, self.geometry)
-        L_sq = (np.hypot(p_leg[:, 0], p_leg[:, 1]) - self._coxa) ** 2 + p_leg[:, 2] ** 2
-        ok: BoolArray = (L_sq >= self._reach_sq[0]) & (L_sq <= self._reach_sq[1])
-        safe = p_leg if ok.all() else np.where(ok[:, None], p_leg, self._neutral_leg)
-        joints = self._ik(safe)
-        ok &= np.all((joints >= self._lim_lo) & (joints <= self._lim_hi), axis=-1)
+        joints, ok = robot_ik_reach(body, self.geometry, reach_margin_m=self._reach_margin_m)
+        if not ok.all():  # a leg out of its reach gets the neutral stance's joints
+            joints[~ok] = self._neutral_q[~ok]
+        ok &= robot_within_limits(joints, self.geometry, self.config.limit_margin_rad)
         return body, joints, ok
-
-    def _ik(self, p_leg: FloatArray) -> FloatArray:
-        if self.geometry.uniform_legs:
-            return _leg_ik(p_leg, self.geometry.legs[0])
-        return np.stack(
-            [_leg_ik(p_leg[..., i, :], g) for i, g in enumerate(self.geometry.legs)], axis=-2
-        )
 
 
 def _check_callable(f: object, name: str, where: str) -> None:

@@ -30,6 +30,7 @@ from hexakit.kinematics.body import (
     robot_ik_reach,
     robot_joint_frames,
     robot_points,
+    robot_within_limits,
     rotation_rpy,
     world_to_body,
 )
@@ -79,6 +80,7 @@ __all__ = [
     "robot_ik_reach",
     "robot_joint_frames",
     "robot_points",
+    "robot_within_limits",
     "rotation_rpy",
     "sample_workspace",
     "stability_margin",

@@ -475,6 +475,44 @@ def robot_ik_reach(
     return q, ok
 
 
+def robot_within_limits(
+    q: ArrayLike, geometry: HexapodGeometry, margin_rad: float = 0.0
+) -> NDArray[np.bool_]:
+    """Which legs have every joint within its limits, narrowed by ``margin_rad`` at both ends.
+
+    Parameters
+    ----------
+    q : (..., 6, 3) array_like, radians
+        Joint angles (NaN angles are not within their limits).
+    geometry : HexapodGeometry
+    margin_rad : float, radians, default 0
+
+    Returns
+    -------
+    (..., 6) bool ndarray
+
+    Examples
+    --------
+    >>> from hexakit.geometry import phantomx
+    >>> robot = phantomx()
+    >>> q = robot_ik(neutral_feet(robot), robot)
+    >>> q[2, 2] = 0.3                                # r3's knee bent down: past its limit
+    >>> robot_within_limits(q, robot)
+    array([ True,  True, False,  True,  True,  True])
+    """
+    try:
+        qa = np.asarray(q, dtype=np.float64)
+    except (TypeError, ValueError):
+        qa = as_float_array(q, "q", "robot_within_limits", (6, 3))  # raises, with the message
+    if qa.ndim < 2 or qa.shape[-2:] != (6, 3):
+        as_float_array(qa, "q", "robot_within_limits", (6, 3))  # raises, with the message
+    if not (isinstance(margin_rad, int | float) and math.isfinite(margin_rad)):
+        raise InputError(
+            f"robot_within_limits: margin_rad must be an angle in radians, got {margin_rad!r}"
+        )
+    return _within_limits(qa, geometry, margin_rad)
+
+
 def _feet_in_legs(
     feet: ArrayLike, geometry: HexapodGeometry, pose: ArrayLike | None, where: str
 ) -> FloatArray:
