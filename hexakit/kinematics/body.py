@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -452,23 +453,12 @@ def robot_ik_reach(
     (True, array([   0. ,   25.1, -113.7]))
     """
     p_leg = _feet_in_legs(feet, geometry, pose, "robot_ik_reach")
-    margin = np.asarray(reach_margin_m, dtype=np.float64)
-    if margin.shape not in ((), (6,)) or not float(margin.min()) >= 0 or margin.max() == math.inf:
-        raise InputError(
-            "robot_ik_reach: reach_margin_m must be a non-negative length in metres, one "
-            f"or one per leg (6,), got {reach_margin_m!r}"
-        )
+    reach_sq = _reach_bounds_sq(geometry, np.asarray(reach_margin_m, dtype=np.float64))
     if not (math.isfinite(limit_margin_rad) and limit_margin_rad >= 0):
         raise InputError(
             "robot_ik_reach: limit_margin_rad must be a non-negative angle in radians, "
             f"got {limit_margin_rad!r}"
         )
-    reach_sq = None
-    if margin.any():  # lo + margin <= L <= hi - margin, compared as squares
-        lengths = geometry.link_lengths
-        lo = np.abs(lengths[:, 1] - lengths[:, 2]) + margin
-        hi = lengths[:, 1] + lengths[:, 2] - margin
-        reach_sq = (lo * lo, hi * hi)
     q, ok = _leg_ik_reach(p_leg, *_links(geometry), reach_sq)
     if check_limits:
         ok &= _within_limits(q, geometry, limit_margin_rad)
@@ -528,24 +518,69 @@ def _within_limits(
 ) -> NDArray[np.bool_]:
     """(..., 6): every joint of the leg within its limits narrowed by ``margin_rad``
     (NaN angles are not)."""
-    lim = _leg_limits(geometry)
-    inside = (q >= lim[..., 0] + margin_rad) & (q <= lim[..., 1] - margin_rad)
-    return np.asarray(np.all(inside, axis=-1))
+    memo = _memo(geometry)
+    key = ("limits", margin_rad)
+    bounds = memo.get(key)
+    if bounds is None:
+        lim = _leg_limits(geometry)
+        lo, hi = lim[..., 0] + margin_rad, lim[..., 1] - margin_rad
+        lo.flags.writeable = hi.flags.writeable = False
+        bounds = memo[key] = (lo, hi)
+    inside = (q >= bounds[0]) & (q <= bounds[1])
+    return np.asarray(inside.all(axis=-1))
 
 
-_LIMITS: dict[int, tuple[weakref.ref[HexapodGeometry], FloatArray]] = {}
+def _reach_bounds_sq(
+    geometry: HexapodGeometry, margin: FloatArray
+) -> tuple[FloatArray, FloatArray] | None:
+    """(lo², hi²), m², of L (Eq. 9) narrowed by ``margin`` (metres, () or (6,)):
+    |Lf − Lt| + margin ≤ L ≤ Lf + Lt − margin; None for no margin. Checked and made once
+    per geometry and margin."""
+    memo = _memo(geometry)
+    key = ("reach", margin.shape, margin.tobytes())
+    if key in memo:
+        found: tuple[FloatArray, FloatArray] | None = memo[key]
+        return found
+    if margin.shape not in ((), (6,)) or not float(margin.min()) >= 0 or margin.max() == math.inf:
+        raise InputError(
+            "robot_ik_reach: reach_margin_m must be a non-negative length in metres, one "
+            f"or one per leg (6,), got {margin!r}"
+        )
+    bounds = None
+    if margin.any():  # lo + margin <= L <= hi - margin, compared as squares
+        lengths = geometry.link_lengths
+        lo = np.abs(lengths[:, 1] - lengths[:, 2]) + margin
+        hi = lengths[:, 1] + lengths[:, 2] - margin
+        lo_sq, hi_sq = lo * lo, hi * hi
+        lo_sq.flags.writeable = hi_sq.flags.writeable = False
+        bounds = (lo_sq, hi_sq)
+    memo[key] = bounds
+    return bounds
+
+
+_MEMO: dict[int, tuple[weakref.ref[HexapodGeometry], dict[object, Any]]] = {}
+
+
+def _memo(geometry: HexapodGeometry) -> dict[object, Any]:
+    """A cache of arrays derived from ``geometry`` (frozen), dropped with the geometry."""
+    entry = _MEMO.get(id(geometry))
+    if entry is not None and entry[0]() is geometry:
+        return entry[1]
+    key = id(geometry)
+    memo: dict[object, Any] = {}
+    _MEMO[key] = (weakref.ref(geometry, lambda _: _MEMO.pop(key, None)), memo)
+    return memo
 
 
 def _leg_limits(geometry: HexapodGeometry) -> FloatArray:
     """The six legs' joint limits, a read-only (6, 3, 2) array of (min, max) radians,
     made once per geometry (the geometry is frozen)."""
-    entry = _LIMITS.get(id(geometry))
-    if entry is not None and entry[0]() is geometry:
-        return entry[1]
-    lim = np.stack([leg.limits for leg in geometry.legs])
-    lim.flags.writeable = False
-    key = id(geometry)
-    _LIMITS[key] = (weakref.ref(geometry, lambda _: _LIMITS.pop(key, None)), lim)
+    memo = _memo(geometry)
+    lim: FloatArray | None = memo.get("limits")
+    if lim is None:
+        lim = np.stack([leg.limits for leg in geometry.legs])
+        lim.flags.writeable = False
+        memo["limits"] = lim
     return lim
 
 

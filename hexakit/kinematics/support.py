@@ -125,42 +125,59 @@ def stability_margin(
     s = np.asarray(stance, dtype=bool)
     if s.shape[-1:] != (6,):
         raise InputError(f"stability_margin: stance must be (..., 6), got {s.shape}")
-    c = np.zeros(2) if com is None else as_float_array(com, "com", "stability_margin", (2,))
-    shape = np.broadcast_shapes(xy.shape[:-2], s.shape[:-1], c.shape[:-1])
-    xy = np.broadcast_to(xy, (*shape, 6, 2))
-    s = np.broadcast_to(s, (*shape, 6))
-    c = np.broadcast_to(c, (*shape, 2))
+    c = _ORIGIN if com is None else as_float_array(com, "com", "stability_margin", (2,))
+    return _stability_margin(xy, s, c)
 
-    a = xy[..., _PAIRS[:, 0], :]  # (..., 15, 2)
-    b = xy[..., _PAIRS[:, 1], :]
-    edge = b - a
-    length = np.hypot(edge[..., 0], edge[..., 1])
-    pair_down = s[..., _PAIRS[:, 0]] & s[..., _PAIRS[:, 1]] & (length > 1e-12)
+
+_ORIGIN = np.zeros(2)
+_ORIGIN.flags.writeable = False
+
+
+def _stability_margin(xy: FloatArray, s: NDArray[np.bool_], c: FloatArray) -> FloatArray:
+    """:func:`stability_margin` of checked arrays: feet ``(..., 6, 2)``, stance ``(..., 6)``
+    and COM ``(..., 2)``, whose leading axes broadcast."""
+    shape = np.broadcast_shapes(xy.shape[:-2], s.shape[:-1], c.shape[:-1])
+    if xy.shape[:-2] != shape:
+        xy = np.broadcast_to(xy, (*shape, 6, 2))
+    if s.shape[:-1] != shape:
+        s = np.broadcast_to(s, (*shape, 6))
+    if c.shape[:-1] != shape:
+        c = np.broadcast_to(c, (*shape, 2))
+
+    ab = xy[..., _PAIRS, :]  # (..., 15, 2, 2): the two ends of every pair
+    a = ab[..., 0, :]
+    edge = ab[..., 1, :] - a
+    ex, ey = edge[..., 0], edge[..., 1]
+    length = np.hypot(ex, ey)
+    long = length > 1e-12
+    sp = s[..., _PAIRS]
+    pair_down = sp[..., 0] & sp[..., 1] & long
     # Side of every foot k relative to every pair's line: (..., 15, 6).
     rel = xy[..., None, :, :] - a[..., :, None, :]
-    side = edge[..., :, None, 0] * rel[..., 1] - edge[..., :, None, 1] * rel[..., 0]
+    side = ex[..., None] * rel[..., 1] - ey[..., None] * rel[..., 0]
     tol = 1e-12 * np.maximum(length, 1.0)[..., None]
-    others = s[..., None, :]
-    left_ok = np.all((side >= -tol) | ~others, axis=-1)
-    right_ok = np.all((side <= tol) | ~others, axis=-1)
+    away = ~s[..., None, :]  # feet not down do not count
+    left_ok = ((side >= -tol) | away).all(axis=-1)
+    right_ok = ((side <= tol) | away).all(axis=-1)
     is_edge = pair_down & (left_ok | right_ok)
     orient = np.where(left_ok, 1.0, -1.0)  # interior on the left (+) or the right (−)
 
     rc = c[..., None, :] - a
     # Pairs closer than 1e-12 m are no edge (pair_down above); keep their divisions finite.
-    safe_len = np.where(length > 1e-12, length, 1.0)
-    line_dist = orient * (edge[..., 0] * rc[..., 1] - edge[..., 1] * rc[..., 0]) / safe_len
-    t = np.clip(np.sum(rc * edge, axis=-1) / safe_len**2, 0.0, 1.0)
+    safe_len = np.where(long, length, 1.0)
+    line_dist = orient * (ex * rc[..., 1] - ey * rc[..., 0]) / safe_len
+    t = np.sum(rc * edge, axis=-1) / (safe_len * safe_len)
+    np.minimum(np.maximum(t, 0.0, out=t), 1.0, out=t)  # np.clip(t, 0, 1)
     seg_dist = _norm(rc - t[..., None] * edge)
 
     # A polygon with area has an edge with every other foot strictly on one side;
     # collinear feet (every foot on both "sides") are a segment, never an inside.
     proper = is_edge & (left_ok ^ right_ok)
-    inside = np.all(np.where(is_edge, line_dist >= 0.0, True), axis=-1) & proper.any(axis=-1)
-    margin_in = np.min(np.where(is_edge, line_dist, np.inf), axis=-1)
+    inside = ((line_dist >= 0.0) | ~is_edge).all(axis=-1) & proper.any(axis=-1)
+    margin_in = np.where(is_edge, line_dist, np.inf).min(axis=-1)
     # Outside (or degenerate): minus the distance to the polygon. Diagonals lie inside
     # the polygon, so the nearest of all stance-pair segments (and lone feet) is on it.
     seg_candidates = np.where(pair_down, seg_dist, np.inf)
     foot_dist = np.where(s, _norm(xy - c[..., None, :]), np.inf)
-    margin_out = -np.minimum(np.min(seg_candidates, axis=-1), np.min(foot_dist, axis=-1))
+    margin_out = -np.minimum(seg_candidates.min(axis=-1), foot_dist.min(axis=-1))
     return np.asarray(np.where(inside, margin_in, margin_out))
