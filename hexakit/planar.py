@@ -55,10 +55,20 @@ def rotate(points: ArrayLike, theta: ArrayLike) -> FloatArray:
     """Vectors ``(..., 2)`` turned counter-clockwise by ``theta`` (rad, broadcasting over
     the leading axes)."""
     p = np.asarray(points, dtype=np.float64)
-    th = np.asarray(theta, dtype=np.float64)[..., None]
-    c, s = np.cos(th), np.sin(th)
+    if isinstance(theta, float | int) or np.ndim(theta) == 0:
+        # One angle: plain floats (math.cos and math.sin are numpy's to the bit).
+        t = float(theta)  # type: ignore[arg-type]
+        c: float | FloatArray = math.cos(t)
+        s: float | FloatArray = math.sin(t)
+        out = np.empty(p.shape)
+    else:
+        th = np.asarray(theta, dtype=np.float64)[..., None]
+        c, s = np.cos(th), np.sin(th)
+        out = np.empty(np.broadcast_shapes(p.shape, th.shape[:-1] + (2,)))
     x, y = p[..., 0:1], p[..., 1:2]
-    return np.concatenate([x * c - y * s, x * s + y * c], axis=-1)
+    np.subtract(x * c, y * s, out=out[..., 0:1])
+    np.add(x * s, y * c, out=out[..., 1:2])
+    return out
 
 
 def to_world(points: ArrayLike, pose: ArrayLike) -> FloatArray:

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexakit.errors import InputError
+from hexakit.planar import to_body, to_world
 
 FloatArray = NDArray[np.float64]
 
@@ -200,13 +201,8 @@ def ground_motion(points: FloatArray, vx: float, vy: float, wz: float, dt: float
     how a stance foot moves in the body frame: exactly opposite the body's motion,
     about the instantaneous turning centre. ``z`` is unchanged.
     """
-    dx, dy, th = twist_displacement(vx, vy, wz, dt)
-    c, s = math.cos(th), math.sin(th)
     out = np.array(points, dtype=np.float64, copy=True)
-    x = points[..., 0] - dx
-    y = points[..., 1] - dy
-    out[..., 0] = c * x + s * y
-    out[..., 1] = -s * x + c * y
+    out[..., :2] = to_body(out[..., :2], twist_displacement(vx, vy, wz, dt))
     return out
 
 
@@ -214,10 +210,6 @@ def ground_motion_inverse(
     points: FloatArray, vx: float, vy: float, wz: float, dt: float
 ) -> FloatArray:
     """The inverse of :func:`ground_motion`: where a ground point was ``dt`` earlier."""
-    dx, dy, th = twist_displacement(vx, vy, wz, dt)
-    c, s = math.cos(th), math.sin(th)
     out = np.array(points, dtype=np.float64, copy=True)
-    x, y = points[..., 0], points[..., 1]
-    out[..., 0] = c * x - s * y + dx
-    out[..., 1] = s * x + c * y + dy
+    out[..., :2] = to_world(out[..., :2], twist_displacement(vx, vy, wz, dt))
     return out

@@ -90,6 +90,7 @@ from numpy.typing import NDArray
 
 from hexakit.gait.command import (
     MotionCommand,
+    ground_motion,
     ground_motion_inverse,
     twist_displacement,
 )
@@ -103,6 +104,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
+from hexakit.planar import to_body
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -115,12 +117,14 @@ MAX_TOUCHDOWN_DEPTH = 1.5
 """How far below its planned landing height a foot goes looking for the ground, in step
 heights (4.5 cm for the default 3 cm step): deeper holes are stepped over, not into."""
 STEP_SHORTENING = (0.75, 0.5, 0.25, 0.0)
+"""The fractions of a step tried, in order, when its touch-down point is not a foothold."""
 FOOTHOLD_SHORT_M = 0.01
 """How far short of its target a touch-down is checked too (m): an early touch-down
 (within the contact tolerance, where the swing moves slowest) lands a few mm short."""
 FOOTHOLD_SAMPLES = 3
 """Points checked along that last stretch of each candidate step."""
-"""The fractions of a step tried, in order, when its touch-down point is not a foothold."""
+_SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
+_FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
 
 
 @dataclass(frozen=True)
@@ -307,10 +311,13 @@ class GaitGenerator:
         self._ground_z = float(self._neutral[0, 2])
         hi = np.array([g.femur + g.tibia for g in self.geometry.legs])
         self._reach_margin_m = self.config.reach_margin * hi  # (6,), metres
+        self._stroke_times = np.linspace(0, 1.5 * self.config.stance_time_s, 7).tolist()
         # The joints a leg is given when its target is out of its (narrowed) reach.
         self._neutral_q = robot_ik_reach(self._neutral, self.geometry)[0]
         sets = self.config.table.stance(np.linspace(0.0, 1.0, 240, endpoint=False))
-        self._stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
+        stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
+        self._stance_sets = np.array(stance_sets, dtype=bool).reshape(-1, 6)  # (k, 6)
+        self._com = np.array(self.config.com_body_m, dtype=np.float64)
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
             raise GaitError(
                 "the neutral stance with this step height is outside the legs' reach or "
@@ -424,20 +431,17 @@ class GaitGenerator:
         touchdown = ground_motion_inverse(self._neutral, vx, vy, wz, 0.5 * c.stance_time_s)
         # The stance flow at several times at once: p(t) = Rz(−θ(t))·(p0 − d(t)).
         moves = np.array(
-            [twist_displacement(vx, vy, wz, t) for t in np.linspace(0, 1.5 * c.stance_time_s, 7)]
+            [twist_displacement(vx, vy, wz, t) for t in self._stroke_times]
         )  # (7, 3): dx, dy, θ
-        cos_t, sin_t = np.cos(moves[:, 2])[:, None], np.sin(moves[:, 2])[:, None]
-        rx = touchdown[None, :, 0] - moves[:, 0:1]
-        ry = touchdown[None, :, 1] - moves[:, 1:2]
-        stroke = np.empty((7, 6, 3))
-        stroke[..., 0] = cos_t * rx + sin_t * ry
-        stroke[..., 1] = cos_t * ry - sin_t * rx
+        points = np.empty((16, 6, 3))
+        stroke, swing = points[:7], points[7:]
+        stroke[..., :2] = to_body(touchdown[:, :2], moves[:, None, :])  # (7, 6, 2)
         stroke[..., 2] = self._ground_z
         liftoff = stroke[-1]
-        u = np.linspace(0.1, 0.9, 9)[:, None, None]
-        swing = liftoff + cycloid(u) * (touchdown - liftoff)
+        u = _SWING_U[:, None, None]
+        np.add(liftoff, cycloid(u) * (touchdown - liftoff), out=swing)
         swing[..., 2] = self._ground_z + lift(u[..., 0], h)
-        return self._to_body(np.concatenate([stroke, swing]), pose)
+        return self._to_body(points, pose)
 
     def _stroke_ok(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
@@ -537,15 +541,15 @@ class GaitGenerator:
     def _pose_safe(self, pose: FloatArray) -> bool:
         """True when ``pose`` keeps a stability margin on every stance set of the gait
         (the neutral feet, the COM seen from above)."""
-        return all(self._margin(pose, down, self._neutral) > 0.0 for down in self._stance_sets)
+        return bool((self._margin(pose, self._stance_sets, self._neutral) > 0.0).all())
 
     def _margin(
         self, pose: tuple[float, ...] | FloatArray, down: BoolArray, feet: FloatArray
-    ) -> float:
-        """Stability margin (m) of a pose: the stance feet and the COM, seen from above."""
-        com = np.asarray(self.config.com_body_m)
-        com_w = rotation_rpy(pose[1], pose[2], pose[3]) @ com
-        return float(stability_margin(feet, down, com_w[:2]))
+    ) -> FloatArray:
+        """Stability margin (m) of a pose: the stance feet and the COM, seen from above
+        (``down`` (..., 6): one margin per stance set)."""
+        com_w = rotation_rpy(pose[1], pose[2], pose[3]) @ self._com
+        return stability_margin(feet, down, com_w[:2])
 
     # ------------------------------------------------------------------ tick
     def step(
@@ -596,8 +600,6 @@ class GaitGenerator:
             self._touchdown_twist = (vx, vy, wz)
 
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
-        dx, dy, th = twist_displacement(vx, vy, wz, dt)
-        cos_th, sin_th = math.cos(th), math.sin(th)
         duty, flat = c.table.duty, self._ground_z
         phase, offsets = self.phase, c.table.offsets
         psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
@@ -618,6 +620,10 @@ class GaitGenerator:
                 left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in swinging]
                 self._shorten_steps(swinging, foothold_ok, left)
 
+        # The ground's motion in the walking frame (opposite the body's: ground_motion) for
+        # every foot (a stance foot goes with it) and every swing's lift-off point.
+        lift_offs = [[0.0, 0.0, 0.0] if p is None else [p.lx, p.ly, 0.0] for p in self._plans]
+        moved = ground_motion(np.array(self._feet + lift_offs), vx, vy, wz, dt).tolist()
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
         stance: list[bool] = []
@@ -629,8 +635,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = x - dx, y - dy
-                x, y = cos_th * x + sin_th * y, cos_th * y - sin_th * x
+                x, y = moved[i][0], moved[i][1]
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -639,8 +644,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = x - dx, y - dy
-                x, y = cos_th * x + sin_th * y, cos_th * y - sin_th * x
+                x, y = moved[i][0], moved[i][1]
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -653,8 +657,7 @@ class GaitGenerator:
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            lx, ly = plan.lx - dx, plan.ly - dy
-            plan.lx, plan.ly = cos_th * lx + sin_th * ly, cos_th * ly - sin_th * lx
+            plan.lx, plan.ly = moved[6 + i][0], moved[6 + i][1]
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -696,10 +699,10 @@ class GaitGenerator:
         pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
         margin = math.nan
         if pose != prev_pose:  # a new pose: only with a margin
-            margin = self._margin(pose, down, feet_walk)
+            margin = float(self._margin(pose, down, feet_walk))
             if margin <= 0.0:
                 pose = prev_pose  # no margin there: keep the last safe pose
-                margin = self._margin(pose, down, feet_walk)
+                margin = float(self._margin(pose, down, feet_walk))
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
         clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
@@ -779,7 +782,7 @@ class GaitGenerator:
         # A foot may touch down a little short of its target (early, within the contact
         # tolerance, where the swing moves slowest): each candidate is checked at the
         # target and at points up to FOOTHOLD_SHORT_M back along the step.
-        backs = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES)
+        backs = _FOOTHOLD_BACKS
         pts = []
         for i, t in zip(legs, t_left, strict=True):
             plan = self._plans[i]
