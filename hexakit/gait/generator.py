@@ -99,7 +99,6 @@ from hexakit.geometry import HexapodGeometry
 from hexakit.kinematics.body import (
     neutral_feet,
     robot_ik_reach,
-    robot_within_limits,
     rotation_rpy,
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
@@ -816,10 +815,16 @@ class GaitGenerator:
     ) -> tuple[FloatArray, FloatArray, BoolArray]:
         """Body-frame feet, their joint angles, and which are reachable with margins."""
         body = feet_walk if not pose.any() else self._to_body(feet_walk, pose)
-        joints, ok = robot_ik_reach(body, self.geometry, reach_margin_m=self._reach_margin_m)
-        if not ok.all():  # a leg out of its reach gets the neutral stance's joints
-            joints[~ok] = self._neutral_q[~ok]
-        ok &= robot_within_limits(joints, self.geometry, self.config.limit_margin_rad)
+        joints, ok = robot_ik_reach(
+            body,
+            self.geometry,
+            reach_margin_m=self._reach_margin_m,
+            check_limits=True,
+            limit_margin_rad=self.config.limit_margin_rad,
+        )
+        if not ok.all():  # a leg out of its reach (not only past a limit): the neutral joints
+            out = ~robot_ik_reach(body, self.geometry, reach_margin_m=self._reach_margin_m)[1]
+            joints[out] = self._neutral_q[out]
         return body, joints, ok
 
 

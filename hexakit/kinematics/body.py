@@ -63,10 +63,11 @@ def rotation_rpy(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> FloatArra
     >>> (rotation_rpy(0.0, 0.0, np.pi / 2) @ [1.0, 0.0, 0.0]).round(12)   # yaw turns x to y
     array([0., 1., 0.])
     """
-    r, p, y = (np.asarray(v, dtype=np.float64) for v in (roll, pitch, yaw))
-    if r.ndim == p.ndim == y.ndim == 0:  # one pose: plain floats are several times faster
-        return _rotation_rpy_scalar(float(r), float(p), float(y))
-    r, p, y = np.broadcast_arrays(r, p, y)
+    if _is_scalar(roll) and _is_scalar(pitch) and _is_scalar(yaw):
+        # One pose: plain floats are several times faster (math.cos and math.sin are
+        # numpy's to the bit).
+        return _rotation_rpy_scalar(float(roll), float(pitch), float(yaw))  # type: ignore[arg-type]
+    r, p, y = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (roll, pitch, yaw)))
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
     R = np.empty((*r.shape, 3, 3))
     R[..., 0, 0] = cy * cp
@@ -81,16 +82,28 @@ def rotation_rpy(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> FloatArra
     return R
 
 
+def _is_scalar(v: ArrayLike) -> bool:
+    """A plain number or a 0-d array (not a sequence)."""
+    return isinstance(v, float | int) or (isinstance(v, np.ndarray) and v.ndim == 0)
+
+
 def _rotation_rpy_scalar(r: float, p: float, y: float) -> FloatArray:
     cr, sr, cp, sp = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
     cy, sy = math.cos(y), math.sin(y)
-    return np.array(
+    R = np.array(
         [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
+            cy * cp,
+            cy * sp * sr - sy * cr,
+            cy * sp * cr + sy * sr,
+            sy * cp,
+            sy * sp * sr + cy * cr,
+            sy * sp * cr - cy * sr,
+            -sp,
+            cp * sr,
+            cp * cr,
         ]
     )
+    return R.reshape(3, 3)
 
 
 def pose_matrix(pose: ArrayLike) -> FloatArray:
