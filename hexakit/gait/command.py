@@ -199,7 +199,9 @@ def ground_motion(points: FloatArray, vx: float, vy: float, wz: float, dt: float
     A point fixed on the ground, seen from a body moving by the twist, is at
     ``Rz(−θ) · (p − d)`` afterwards (``d``, θ from :func:`twist_displacement`). This is
     how a stance foot moves in the body frame: exactly opposite the body's motion,
-    about the instantaneous turning centre. ``z`` is unchanged.
+    about the instantaneous turning centre. ``z`` is unchanged. It is
+    :func:`hexakit.planar.to_body` of the points for a body at ``(dx, dy, θ)``; the gait
+    moves its six feet one by one with the scalar form, :func:`hexakit.planar.to_body_xy`.
     """
     out = np.array(points, dtype=np.float64, copy=True)
     out[..., :2] = to_body(out[..., :2], twist_displacement(vx, vy, wz, dt))

@@ -90,7 +90,6 @@ from numpy.typing import NDArray
 
 from hexakit.gait.command import (
     MotionCommand,
-    ground_motion,
     ground_motion_inverse,
     twist_displacement,
 )
@@ -103,7 +102,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body
+from hexakit.planar import to_body, to_body_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -619,10 +618,9 @@ class GaitGenerator:
                 left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in swinging]
                 self._shorten_steps(swinging, foothold_ok, left)
 
-        # The ground's motion in the walking frame (opposite the body's: ground_motion) for
-        # every foot (a stance foot goes with it) and every swing's lift-off point.
-        lift_offs = [[0.0, 0.0, 0.0] if p is None else [p.lx, p.ly, 0.0] for p in self._plans]
-        moved = ground_motion(np.array(self._feet + lift_offs), vx, vy, wz, dt).tolist()
+        # A point of the ground moves in the walking frame opposite the body: it is at
+        # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
+        moved = twist_displacement(vx, vy, wz, dt)
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
         stance: list[bool] = []
@@ -634,7 +632,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = moved[i][0], moved[i][1]
+                x, y = to_body_xy(x, y, moved)
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -643,7 +641,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = moved[i][0], moved[i][1]
+                x, y = to_body_xy(x, y, moved)
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -656,7 +654,7 @@ class GaitGenerator:
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            plan.lx, plan.ly = moved[6 + i][0], moved[6 + i][1]
+            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
