@@ -17,6 +17,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexakit.planar import rotate_xy
+
 FloatArray = NDArray[np.float64]
 
 
@@ -48,8 +50,8 @@ def fit_rigid_2d(before: ArrayLike, after: ArrayLike) -> tuple[float, float, flo
     >>> [round(v, 9) for v in fit_rigid_2d(feet, after)]
     [0.01, 0.0, 0.0]
     """
-    a = [(float(p[0]), float(p[1])) for p in np.asarray(before, dtype=np.float64)]
-    b = [(float(p[0]), float(p[1])) for p in np.asarray(after, dtype=np.float64)]
+    a = [(p[0], p[1]) for p in np.asarray(before, dtype=np.float64).tolist()]
+    b = [(p[0], p[1]) for p in np.asarray(after, dtype=np.float64).tolist()]
     k = len(a)
     cax, cay = sum(p[0] for p in a) / k, sum(p[1] for p in a) / k
     cbx, cby = sum(p[0] for p in b) / k, sum(p[1] for p in b) / k
@@ -59,8 +61,8 @@ def fit_rigid_2d(before: ArrayLike, after: ArrayLike) -> tuple[float, float, flo
         sxx += bx * ax + by * ay
         sxy += bx * ay - by * ax
     theta = math.atan2(sxy, sxx)
-    c, s = math.cos(theta), math.sin(theta)
-    return cax - (c * cbx - s * cby), cay - (s * cbx + c * cby), theta
+    rx, ry = rotate_xy(cbx, cby, theta)  # R(dθ)·b̄
+    return cax - rx, cay - ry, theta
 
 
 def plane_height_roll_pitch(points: ArrayLike, mask: ArrayLike) -> FloatArray:

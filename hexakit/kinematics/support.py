@@ -166,17 +166,19 @@ def _stability_margin(xy: FloatArray, s: NDArray[np.bool_], c: FloatArray) -> Fl
     # Pairs closer than 1e-12 m are no edge (pair_down above); keep their divisions finite.
     safe_len = np.where(long, length, 1.0)
     line_dist = orient * (ex * rc[..., 1] - ey * rc[..., 0]) / safe_len
-    t = np.sum(rc * edge, axis=-1) / (safe_len * safe_len)
-    np.minimum(np.maximum(t, 0.0, out=t), 1.0, out=t)  # np.clip(t, 0, 1)
-    seg_dist = _norm(rc - t[..., None] * edge)
 
     # A polygon with area has an edge with every other foot strictly on one side;
     # collinear feet (every foot on both "sides") are a segment, never an inside.
     proper = is_edge & (left_ok ^ right_ok)
     inside = ((line_dist >= 0.0) | ~is_edge).all(axis=-1) & proper.any(axis=-1)
     margin_in = np.where(is_edge, line_dist, np.inf).min(axis=-1)
+    if inside.all():  # the COM inside every polygon (a walking robot): no outside distance
+        return np.asarray(margin_in)
     # Outside (or degenerate): minus the distance to the polygon. Diagonals lie inside
     # the polygon, so the nearest of all stance-pair segments (and lone feet) is on it.
+    t = np.sum(rc * edge, axis=-1) / (safe_len * safe_len)
+    np.minimum(np.maximum(t, 0.0, out=t), 1.0, out=t)  # np.clip(t, 0, 1)
+    seg_dist = _norm(rc - t[..., None] * edge)
     seg_candidates = np.where(pair_down, seg_dist, np.inf)
     foot_dist = np.where(s, _norm(xy - c[..., None, :]), np.inf)
     margin_out = -np.minimum(seg_candidates.min(axis=-1), foot_dist.min(axis=-1))
