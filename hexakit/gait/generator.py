@@ -121,6 +121,7 @@ FOOTHOLD_SHORT_M = 0.01
 (within the contact tolerance, where the swing moves slowest) lands a few mm short."""
 FOOTHOLD_SAMPLES = 3
 """Points checked along that last stretch of each candidate step."""
+_STROKE_MEMO_SIZE = 4096  # answers of the stroke check kept (then forgotten at once)
 _SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
 _FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
 
@@ -316,6 +317,7 @@ class GaitGenerator:
         stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
         self._stance_sets = np.array(stance_sets, dtype=bool).reshape(-1, 6)  # (k, 6)
         self._com = np.array(self.config.com_body_m, dtype=np.float64)
+        self._stroke_memo: dict[tuple[bytes, bytes, float | None], bool] = {}
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
             raise GaitError(
                 "the neutral stance with this step height is outside the legs' reach or "
@@ -444,7 +446,19 @@ class GaitGenerator:
     def _stroke_ok(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
     ) -> bool:
-        return bool(self._feasible(self._neutral_stroke(twist, pose, step_height)).all())
+        """The whole stroke and swing within reach and limits (:meth:`_neutral_stroke`).
+
+        A pure function of its arguments (the geometry and config are frozen), so the
+        answers are kept: controllers send the same twists and poses again and again
+        (``multi``: 994 distinct questions of 1711)."""
+        key = (np.asarray(twist).tobytes(), np.asarray(pose).tobytes(), step_height)
+        ok = self._stroke_memo.get(key)
+        if ok is None:
+            ok = bool(self._feasible(self._neutral_stroke(twist, pose, step_height)).all())
+            if len(self._stroke_memo) >= _STROKE_MEMO_SIZE:
+                self._stroke_memo.clear()
+            self._stroke_memo[key] = ok
+        return ok
 
     @staticmethod
     def _largest_scale(ok: Callable[[float], bool], hint: float = 1.0, tol: float = 0.01) -> float:

@@ -100,13 +100,23 @@ def plane_height_roll_pitch(points: ArrayLike, mask: ArrayLike) -> FloatArray:
     p = np.asarray(points, dtype=np.float64)
     w = np.asarray(mask, dtype=np.float64)
     x, y, z = p[..., 0], p[..., 1], p[..., 2]
-    cols = np.stack([x, y, np.ones_like(x)], axis=-1)  # (..., n, 3)
+    cols = np.ones((*x.shape, 3))  # (..., n, 3): x, y, 1
+    cols[..., 0], cols[..., 1] = x, y
     M = np.einsum("...n,...ni,...nj->...ij", w, cols, cols)
     rhs = np.einsum("...n,...ni,...n->...i", w, cols, z)
     ok = w.sum(axis=-1) >= 3
-    ok &= np.abs(np.linalg.det(np.where(ok[..., None, None], M, np.eye(3)))) > 1e-12
-    M = np.where(ok[..., None, None], M, np.eye(3))
-    rhs = np.where(ok[..., None], rhs, 0.0)
-    a, b, c = np.moveaxis(np.linalg.solve(M, rhs[..., None])[..., 0], -1, 0)
-    out = np.stack([-c / np.sqrt(1 + a * a + b * b), -np.arctan(b), np.arctan(a)], axis=-1)
+    if not ok.all():  # fewer than three points: solve a harmless system there instead
+        M = np.where(ok[..., None, None], M, np.eye(3))
+    ok &= np.abs(np.linalg.det(M)) > 1e-12
+    if not ok.all():  # and where the points are collinear
+        M = np.where(ok[..., None, None], M, np.eye(3))
+        rhs = np.where(ok[..., None], rhs, 0.0)
+    abc = np.linalg.solve(M, rhs[..., None])[..., 0]
+    a, b, c = abc[..., 0], abc[..., 1], abc[..., 2]
+    out = np.empty(abc.shape)
+    np.divide(-c, np.sqrt(1 + a * a + b * b), out=out[..., 0])
+    np.negative(np.arctan(b), out=out[..., 1])
+    np.arctan(a, out=out[..., 2])
+    if ok.all():
+        return out
     return np.asarray(np.where(ok[..., None], out, np.nan))
