@@ -157,13 +157,19 @@ def _pick(rows: FloatArray, index: NDArray[np.intp]) -> FloatArray:
 
 
 def _heading_points(
-    feet: FloatArray, pose: FloatArray, roll: FloatArray, pitch: FloatArray, ground: Ground
+    feet: FloatArray,
+    pose: FloatArray,
+    roll: FloatArray,
+    pitch: FloatArray,
+    ground: Ground,
+    yaw_cs: tuple[FloatArray, FloatArray] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Feet in the heading frame (..., 6, 3), the ground under them (..., 6) and under
-    the body centre (...), and the rotation heading ← body (..., 3, 3)."""
-    R = rotation_rpy(roll, pitch, np.zeros_like(roll))
+    the body centre (...), and the rotation heading ← body (..., 3, 3). ``yaw_cs``:
+    :func:`_yaw_cs` of the pose, if the caller has it."""
+    R = rotation_rpy(roll, pitch, 0.0)
     f = np.einsum("...ij,...kj->...ki", R, feet)
-    c, s = np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
+    c, s = _yaw_cs(pose) if yaw_cs is None else yaw_cs
     # One question to the ground: the six feet and, last, the body centre (0, 0).
     fxy = np.zeros((*f.shape[:-2], 2, 7))
     fxy[..., 0, :6] = f[..., 0]
@@ -175,6 +181,11 @@ def _heading_points(
     if g.shape != wx.shape:
         g = np.broadcast_to(g, wx.shape)
     return f, g[..., :6], g[..., 6], R
+
+
+def _yaw_cs(pose: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """cos and sin of the poses' yaw, (..., 1) each."""
+    return np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
 
 
 def rest_on_ground(
@@ -270,14 +281,15 @@ def _rest(
     """:func:`rest_on_ground` on checked arrays of one shape (the loop calls this).
 
     Without ``with_margin`` the margin is NaN (the sim computes it for the whole log)."""
+    yaw_cs = _yaw_cs(pa)
     for i in range(REST_ITERATIONS + 1):
-        f, g, below, R = _heading_points(feet, pa, roll, pitch, ground)
+        f, g, below, R = _heading_points(feet, pa, roll, pitch, ground, yaw_cs)
         d = f.copy()  # (x, y, z − g): the feet's heights above the ground under them
         d[..., 2] -= g
         com_xy = (R @ com)[..., :2]
         A, B, C = _facet(d, com_xy)
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
-        Rn = rotation_rpy(-B, A, np.zeros_like(A)) @ R
+        Rn = rotation_rpy(-B, A, 0.0) @ R
         pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
         roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
         if i == REST_ITERATIONS or max(np.abs(A).max(), np.abs(B).max()) < REST_LINEAR_RAD:
