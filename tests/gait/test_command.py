@@ -51,3 +51,46 @@ def test_constructors_and_validation() -> None:
         MotionCommand(vx=math.nan)
     with pytest.raises(InputError, match=r"MotionCommand\.wz must be a number, got .fast."):
         MotionCommand(wz="fast")  # type: ignore[arg-type]
+
+
+# Issue 12: one equation, two forms. The gait moves its six feet with the scalar form of
+# the ground's motion (planar.to_body_xy of the body's displacement), the stroke check and
+# the controllers with the array form (ground_motion, planar.to_body): they must agree to
+# the bit, or the loop would not be the code a student reads.
+points_xyz = st.lists(
+    st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)), min_size=1, max_size=8
+)
+twists = st.tuples(
+    st.floats(-1, 1), st.floats(-1, 1), st.floats(-3, 3) | st.just(0.0), st.floats(0.0, 0.5)
+)
+
+
+@given(points_xyz, twists)
+def test_ground_motion_point_by_point_is_the_array_form(
+    points: list[tuple[float, float, float]], twist: tuple[float, float, float, float]
+) -> None:
+    from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
+
+    p = np.array(points)
+    d = twist_displacement(*twist)
+    moved = ground_motion(p, *twist)
+    np.testing.assert_array_equal(moved[:, :2], to_body(p[:, :2], d))
+    np.testing.assert_array_equal(moved[:, 2], p[:, 2])
+    np.testing.assert_array_equal(moved[:, :2], [to_body_xy(x, y, d) for x, y, _ in points])
+    back = ground_motion_inverse(p, *twist)
+    np.testing.assert_array_equal(back[:, :2], [to_world_xy(x, y, d) for x, y, _ in points])
+    np.testing.assert_array_equal(back[:, :2], to_world(p[:, :2], d))
+
+
+@given(
+    st.lists(st.floats(-1e3, 1e3), min_size=2, max_size=2),
+    st.lists(st.floats(-10, 10), min_size=1, max_size=5),
+)
+def test_planar_rotate_one_angle_equals_many(point: list[float], angles: list[float]) -> None:
+    """rotate's plain-float path (one angle) equals its array path (many) to the bit."""
+    from hexakit.planar import rotate
+
+    many = rotate(np.array(point), np.array(angles))
+    for k, theta in enumerate(angles):
+        np.testing.assert_array_equal(rotate(point, theta), many[k])
+        np.testing.assert_array_equal(rotate(point, np.float64(theta)), many[k])

@@ -220,3 +220,19 @@ def test_a_swing_foot_held_out_of_reach_catches_up_without_a_jump() -> None:
             if prev is not None:
                 assert np.linalg.norm(out.feet - prev, axis=-1).max() <= gait.max_foot_speed * DT
             prev = out.feet
+
+
+def test_the_stroke_checks_kept_answers_are_the_fresh_ones() -> None:
+    """The stroke check remembers its answers (issue 12): a generator that has answered
+    many questions answers each as a new one does."""
+    from hexakit.gait.generator import GaitGenerator
+
+    rng = np.random.default_rng(3)
+    used = GaitGenerator(ROBOT)
+    questions = [
+        (rng.uniform(-0.3, 0.3, 3), rng.uniform(-0.05, 0.05, 4) * (k % 2), 0.03 + 0.02 * (k % 3))
+        for k in range(40)
+    ]
+    for twist, pose, h in questions * 2:
+        fresh = GaitGenerator(ROBOT)
+        assert used._stroke_ok(twist, pose, h) == fresh._stroke_ok(twist, pose, h)

@@ -128,3 +128,31 @@ def test_reach_ik_in_the_world_frame() -> None:
     q, ok = robot_ik_reach(planted, ROBOT, pose)
     assert ok.all()
     np.testing.assert_allclose(q, q0, atol=1e-9)
+
+
+@given(arrays(np.float64, (5, 3), elements=st.floats(-7.0, 7.0)))
+def test_rotation_of_one_pose_equals_the_batch(rpy: np.ndarray) -> None:
+    """rotation_rpy's plain-float path (one pose) equals its array path to the bit."""
+    from hexakit.kinematics import rotation_rpy
+
+    batch = rotation_rpy(rpy[:, 0], rpy[:, 1], rpy[:, 2])
+    for k, (r, p, y) in enumerate(rpy):
+        np.testing.assert_array_equal(rotation_rpy(float(r), float(p), float(y)), batch[k])
+        np.testing.assert_array_equal(rotation_rpy(np.array(r), p, np.array(y)), batch[k])
+
+
+@settings(max_examples=50)
+@given(st.integers(1, 3000), st.sampled_from([np.nan, np.inf, -np.inf, 1e308]))
+def test_the_finiteness_check_is_the_same_for_small_and_large_arrays(n: int, bad: float) -> None:
+    """as_float_array checks small arrays with a mask and large ones with one sum: the
+    same verdict either way (a huge finite sum that overflows is not refused)."""
+    from hexakit._validate import as_float_array
+
+    a = np.full((n, 3), 1e308 if bad == 1e308 else 1.0)
+    a[n // 2, 1] = bad
+    for x in (a, np.concatenate([a] * 3)):  # n*3 entries and 3 times as many
+        if bad == 1e308:
+            assert as_float_array(x, "x", "test", (3,)) is not None
+        else:
+            with pytest.raises(InputError, match=r"x must be finite; x\["):
+                as_float_array(x, "x", "test", (3,))
