@@ -13,7 +13,7 @@ with another checkout's ``hexakit`` (e.g. today's main) in a child process and p
 the ratios, measured in one session:
 
     .venv/bin/python benchmarks/bench_kinematics.py --loop
-    .venv/bin/python benchmarks/bench_kinematics.py --loop --compare /path/to/main
+    .venv/bin/python benchmarks/bench_kinematics.py --loop --compare /path/to/main --rounds 3
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ import sys
 import time
 import timeit
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -155,23 +156,36 @@ def loop_figures(repeat: int) -> dict[str, float]:
     return out
 
 
-def loop_main(repeat: int, compare: str | None) -> None:
-    """Print :func:`loop_figures`, and with ``compare`` the same from that checkout."""
-    mine = loop_figures(repeat)
-    other: dict[str, float] = {}
-    if compare is not None:
-        code = (
-            "import json, sys; sys.path.insert(0, sys.argv[1]); sys.path.insert(0, sys.argv[2]);"
-            "import bench_kinematics as b; print(json.dumps(b.loop_figures(int(sys.argv[3]))))"
-        )
-        here = str(__import__("pathlib").Path(__file__).resolve().parent)
-        res = subprocess.run(
-            [sys.executable, "-c", code, here, compare, str(repeat)],
-            capture_output=True,
-            text=True,
-            check=True,
-        )
-        other = json.loads(res.stdout.strip().splitlines()[-1])
+def _figures_in_child(checkout: str | None, repeat: int) -> dict[str, float]:
+    """:func:`loop_figures` in a fresh process, with ``checkout``'s hexakit first on the path."""
+    here = str(Path(__file__).resolve().parent)
+    code = (
+        "import json, sys; sys.path.insert(0, sys.argv[1]);"
+        "sys.argv[2] and sys.path.insert(0, sys.argv[2]);"
+        "import bench_kinematics as b; print(json.dumps(b.loop_figures(int(sys.argv[3]))))"
+    )
+    res = subprocess.run(
+        [sys.executable, "-c", code, here, checkout or "", str(repeat)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    figures: dict[str, float] = json.loads(res.stdout.strip().splitlines()[-1])
+    return figures
+
+
+def loop_main(repeat: int, compare: str | None, rounds: int) -> None:
+    """Print :func:`loop_figures`; with ``compare``, the same from that checkout, the two
+    measured in alternating child processes (``rounds`` each, the best of all kept), so that
+    a busy machine slows both alike."""
+    if compare is None:
+        mine, other = loop_figures(repeat), {}
+    else:
+        mine, other = {}, {}
+        for _ in range(rounds):
+            for best, checkout in ((mine, None), (other, compare)):
+                for name, t in _figures_in_child(checkout, repeat).items():
+                    best[name] = min(t, best.get(name, math.inf))
     print(f"CPU µs per call (process_time, best of {repeat}); numpy {np.__version__}")
     head = f"{'call':52s} {'this':>9s}"
     print(head + (f" {'compare':>9s} {'ratio':>6s}" if other else ""))
@@ -192,9 +206,12 @@ def main() -> None:
     parser.add_argument(
         "--compare", metavar="DIR", help="with --loop: also time the hexakit found in DIR"
     )
+    parser.add_argument(
+        "--rounds", type=int, default=3, help="with --compare: alternating runs of each"
+    )
     args = parser.parse_args()
     if args.loop:
-        loop_main(args.repeat, args.compare)
+        loop_main(args.repeat, args.compare, args.rounds)
         return
 
     robot = phantomx()
