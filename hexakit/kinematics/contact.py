@@ -183,6 +183,14 @@ def _heading_points(
     return f, g[..., :6], g[..., 6], R
 
 
+def _small_turn(A: FloatArray, B: FloatArray) -> bool:
+    """Every tilt still to correct, max(|A|, |B|), below :data:`REST_LINEAR_RAD` (False
+    with NaN); plain floats for one robot."""
+    if A.ndim == 0:
+        return abs(float(A)) < REST_LINEAR_RAD and abs(float(B)) < REST_LINEAR_RAD
+    return bool(max(np.abs(A).max(), np.abs(B).max()) < REST_LINEAR_RAD)
+
+
 def _yaw_cs(pose: FloatArray) -> tuple[FloatArray, FloatArray]:
     """cos and sin of the poses' yaw, (..., 1) each."""
     return np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
@@ -292,7 +300,7 @@ def _rest(
         Rn = rotation_rpy(-B, A, 0.0) @ R
         pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
         roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
-        if i == REST_ITERATIONS or max(np.abs(A).max(), np.abs(B).max()) < REST_LINEAR_RAD:
+        if i == REST_ITERATIONS or _small_turn(A, B):
             break
     # The last turn is small: to first order it lowers each point d by its height above
     # the facet's plane (the error is the turn squared times the leg's reach, < 1e-8 m),
@@ -307,13 +315,11 @@ def _rest(
     np.multiply(-wx, f[..., 2], out=turn[..., 1])
     np.subtract(wx * f[..., 1], wy * f[..., 0], out=turn[..., 2])
     f += turn
-    shift = np.empty(com_xy.shape)
-    np.multiply(A, com[2], out=shift[..., 0])
-    np.multiply(B, com[2], out=shift[..., 1])
-    com_xy = com_xy + shift
-    margin = (
-        np.asarray(stability_margin(f[..., :2], support, com_xy))
-        if with_margin
-        else np.full(z.shape, np.nan)
-    )
+    if with_margin:  # the COM moves by the turn too
+        shift = np.empty(com_xy.shape)
+        np.multiply(A, com[2], out=shift[..., 0])
+        np.multiply(B, com[2], out=shift[..., 1])
+        margin = np.asarray(stability_margin(f[..., :2], support, com_xy + shift))
+    else:
+        margin = np.full(z.shape, np.nan)
     return Rest(z, z - below, roll, pitch, support, margin, g, clearance, f)
