@@ -102,7 +102,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_body_xy
+from hexakit.planar import to_body, to_body_xy, to_world
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -759,12 +759,7 @@ class GaitGenerator:
         if foothold_ok is not None:
             self._shorten_steps(legs, foothold_ok, t_left)
         if ground is not None:
-            where = np.concatenate(
-                [
-                    self._seen_now([self._swing_target(i)], t)
-                    for i, t in zip(legs, t_left, strict=True)
-                ]
-            )
+            where = self._seen_now([[self._swing_target(i)] for i in legs], t_left)
             for i, z1 in zip(legs, self._ground_in_walk(ground, where), strict=True):
                 plan = self._plans[i]
                 assert plan is not None
@@ -772,13 +767,14 @@ class GaitGenerator:
                 plan.apex = h + 0.5 * abs(z1 - plan.z0)
                 plan.floor = z1 - MAX_TOUCHDOWN_DEPTH * h
 
-    def _seen_now(self, points: list[tuple[float, float]], t_left: float) -> FloatArray:
-        """Where the ground points under walking-frame ``points`` (xy, m) of ``t_left``
+    def _seen_now(self, points: list[list[tuple[float, float]]], t_left: list[float]) -> FloatArray:
+        """Where the ground points under walking-frame ``points[j]`` (xy, m) of ``t_left[j]``
         seconds from now are now, the body going on at the applied twist: what to ask
-        ``ground`` and ``foothold_ok`` about a touch-down point."""
-        p = np.zeros((len(points), 3))
-        p[:, :2] = points
-        return ground_motion_inverse(p, *self._twist, t_left)[:, :2]
+        ``ground`` and ``foothold_ok`` about a touch-down point. Every leg j at once
+        (:func:`~hexakit.gait.command.ground_motion_inverse` of each, as one
+        :func:`~hexakit.planar.to_world`); the points come back as one ``(k, 2)`` array."""
+        moves = np.array([twist_displacement(*self._twist, t) for t in t_left])  # (legs, 3)
+        return to_world(np.array(points), moves[:, None, :]).reshape(-1, 2)
 
     def _swing_target(self, i: int) -> tuple[float, float]:
         """Where leg i's swing goes (walking frame xy): its step, shortened by the plan."""
@@ -795,7 +791,7 @@ class GaitGenerator:
         # target and at points up to FOOTHOLD_SHORT_M back along the step.
         backs = _FOOTHOLD_BACKS
         pts = []
-        for i, t in zip(legs, t_left, strict=True):
+        for i in legs:
             plan = self._plans[i]
             assert plan is not None
             tx, ty, _ = self._touchdown[i]
@@ -807,8 +803,8 @@ class GaitGenerator:
                 for k in fractions
                 for b in backs
             ]
-            pts.append(self._seen_now(steps, t))
-        ok = np.asarray(foothold_ok(np.concatenate(pts)), dtype=bool).reshape(-1)
+            pts.append(steps)
+        ok = np.asarray(foothold_ok(self._seen_now(pts, t_left)), dtype=bool).reshape(-1)
         m = len(fractions) * len(backs)
         if ok.shape != (len(legs) * m,):
             raise GaitError(
