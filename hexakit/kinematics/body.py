@@ -300,6 +300,8 @@ def robot_points(
 
     For each leg the rows are the coxa, the femur joint, the knee and the foot, in the
     world frame (or the body frame when ``pose`` is None). This is what a 3D view draws.
+    In the body frame the feet, ``[..., 3, :]``, are :func:`robot_fk`'s to the bit: one
+    call gives a loop both.
     """
     qa = as_float_array(q, "q", "robot_points", (6, 3))
     body = _leg_to_body_points(_leg_points(qa, *_links(geometry)), geometry)

@@ -143,8 +143,12 @@ def _leg_points(qa: FloatArray, lc: Links, lf: Links, lt: Links) -> FloatArray:
     r = np.empty((*qa.shape[:-1], 3))  # distance from the coxa axis: femur joint, knee, foot
     z = np.empty_like(r)
     r[..., 0] = lc
-    np.add(lc, lf * np.cos(t2), out=r[..., 1])
-    np.add(r[..., 1], lt * np.cos(t23), out=r[..., 2])
+    femur_r = lf * np.cos(t2)
+    np.add(lc, femur_r, out=r[..., 1])
+    # The foot summed as _leg_fk sums it, (Lf cos θ2 + Lt cos(θ2 + θ3)) + Lc: the last row
+    # is leg_fk's foot to the bit (robot_points' feet are robot_fk's).
+    np.add(femur_r, lt * np.cos(t23), out=r[..., 2])
+    r[..., 2] += lc
     z[..., 0] = 0.0
     np.multiply(lf, np.sin(t2), out=z[..., 1])
     np.add(z[..., 1], lt * np.sin(t23), out=z[..., 2])

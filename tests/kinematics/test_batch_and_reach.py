@@ -19,7 +19,7 @@ from hexakit.kinematics import (
     robot_points,
 )
 from hexakit.kinematics.body import leg_to_body
-from hexakit.kinematics.leg import leg_points
+from hexakit.kinematics.leg import leg_fk, leg_points
 
 ROBOT = phantomx()
 #: The PhantomX with unlike legs: the middle pair longer (the one-call path with (6,) links).
@@ -156,3 +156,11 @@ def test_the_finiteness_check_is_the_same_for_small_and_large_arrays(n: int, bad
         else:
             with pytest.raises(InputError, match=r"x must be finite; x\["):
                 as_float_array(x, "x", "test", (3,))
+
+
+@given(angles, ROBOTS)
+def test_robot_points_feet_are_robot_fk_to_the_bit(q: np.ndarray, robot: HexapodGeometry) -> None:
+    """The loop may take the feet from robot_points and skip robot_fk (issue 12)."""
+    np.testing.assert_array_equal(robot_points(q, robot)[..., 3, :], robot_fk(q, robot))
+    for leg, qi in zip(robot.legs, q[0], strict=True):
+        np.testing.assert_array_equal(leg_points(qi, leg)[3], leg_fk(qi, leg))
