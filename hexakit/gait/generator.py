@@ -95,10 +95,14 @@ from hexakit.gait.command import (
 )
 from hexakit.gait.tables import TRIPOD, GaitError, GaitTable
 from hexakit.geometry import HexapodGeometry
-from hexakit.kinematics.body import _body_to_leg, body_to_leg, neutral_feet, rotation_rpy
-from hexakit.kinematics.leg import _leg_ik
+from hexakit.kinematics.body import (
+    neutral_feet,
+    robot_ik_reach,
+    rotation_rpy,
+)
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
+from hexakit.planar import to_body, to_body_xy, to_world
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -111,12 +115,15 @@ MAX_TOUCHDOWN_DEPTH = 1.5
 """How far below its planned landing height a foot goes looking for the ground, in step
 heights (4.5 cm for the default 3 cm step): deeper holes are stepped over, not into."""
 STEP_SHORTENING = (0.75, 0.5, 0.25, 0.0)
+"""The fractions of a step tried, in order, when its touch-down point is not a foothold."""
 FOOTHOLD_SHORT_M = 0.01
 """How far short of its target a touch-down is checked too (m): an early touch-down
 (within the contact tolerance, where the swing moves slowest) lands a few mm short."""
 FOOTHOLD_SAMPLES = 3
 """Points checked along that last stretch of each candidate step."""
-"""The fractions of a step tried, in order, when its touch-down point is not a foothold."""
+_STROKE_MEMO_SIZE = 4096  # answers of the stroke check kept (then forgotten at once)
+_SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
+_FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
 
 
 @dataclass(frozen=True)
@@ -301,17 +308,16 @@ class GaitGenerator:
     def __post_init__(self) -> None:
         self._neutral = neutral_feet(self.geometry)
         self._ground_z = float(self._neutral[0, 2])
-        lo = np.array([abs(g.femur - g.tibia) for g in self.geometry.legs])
         hi = np.array([g.femur + g.tibia for g in self.geometry.legs])
-        m = self.config.reach_margin * hi
-        self._coxa = np.array([g.coxa for g in self.geometry.legs])
-        self._neutral_leg = body_to_leg(self._neutral, self.geometry)
-        self._reach_sq = ((lo + m) ** 2, (hi - m) ** 2)
-        lim = np.stack([g.limits for g in self.geometry.legs])  # (6, 3, 2)
-        self._lim_lo = lim[..., 0] + self.config.limit_margin_rad
-        self._lim_hi = lim[..., 1] - self.config.limit_margin_rad
+        self._reach_margin_m = self.config.reach_margin * hi  # (6,), metres
+        self._stroke_times = np.linspace(0, 1.5 * self.config.stance_time_s, 7).tolist()
+        # The joints a leg is given when its target is out of its (narrowed) reach.
+        self._neutral_q = robot_ik_reach(self._neutral, self.geometry)[0]
         sets = self.config.table.stance(np.linspace(0.0, 1.0, 240, endpoint=False))
-        self._stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
+        stance_sets = [row for row in np.unique(sets, axis=0) if row.sum() >= 3]
+        self._stance_sets = np.array(stance_sets, dtype=bool).reshape(-1, 6)  # (k, 6)
+        self._com = np.array(self.config.com_body_m, dtype=np.float64)
+        self._stroke_memo: dict[tuple[bytes, bytes, float | None], bool] = {}
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
             raise GaitError(
                 "the neutral stance with this step height is outside the legs' reach or "
@@ -400,13 +406,13 @@ class GaitGenerator:
     def _feasible(self, p_walk: FloatArray, pose: FloatArray | None = None) -> BoolArray:
         """(..., 6) True where a walking-frame foot is within reach and limits (with margins)."""
         p_body = p_walk if pose is None else self._to_body(p_walk, pose)
-        p_leg = _body_to_leg(p_body, self.geometry)
-        L_sq = (np.hypot(p_leg[..., 0], p_leg[..., 1]) - self._coxa) ** 2 + p_leg[..., 2] ** 2
-        ok: BoolArray = (L_sq >= self._reach_sq[0]) & (L_sq <= self._reach_sq[1])
-        safe = p_leg if ok.all() else np.where(ok[..., None], p_leg, self._neutral_leg)
-        q = self._ik(safe)
-        ok &= np.all((q >= self._lim_lo) & (q <= self._lim_hi), axis=-1)
-        return ok
+        return robot_ik_reach(
+            p_body,
+            self.geometry,
+            reach_margin_m=self._reach_margin_m,
+            check_limits=True,
+            limit_margin_rad=self.config.limit_margin_rad,
+        )[1]
 
     def _neutral_stroke(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
@@ -425,25 +431,34 @@ class GaitGenerator:
         touchdown = ground_motion_inverse(self._neutral, vx, vy, wz, 0.5 * c.stance_time_s)
         # The stance flow at several times at once: p(t) = Rz(−θ(t))·(p0 − d(t)).
         moves = np.array(
-            [twist_displacement(vx, vy, wz, t) for t in np.linspace(0, 1.5 * c.stance_time_s, 7)]
+            [twist_displacement(vx, vy, wz, t) for t in self._stroke_times]
         )  # (7, 3): dx, dy, θ
-        cos_t, sin_t = np.cos(moves[:, 2])[:, None], np.sin(moves[:, 2])[:, None]
-        rx = touchdown[None, :, 0] - moves[:, 0:1]
-        ry = touchdown[None, :, 1] - moves[:, 1:2]
-        stroke = np.empty((7, 6, 3))
-        stroke[..., 0] = cos_t * rx + sin_t * ry
-        stroke[..., 1] = cos_t * ry - sin_t * rx
+        points = np.empty((16, 6, 3))
+        stroke, swing = points[:7], points[7:]
+        stroke[..., :2] = to_body(touchdown[:, :2], moves[:, None, :])  # (7, 6, 2)
         stroke[..., 2] = self._ground_z
         liftoff = stroke[-1]
-        u = np.linspace(0.1, 0.9, 9)[:, None, None]
-        swing = liftoff + cycloid(u) * (touchdown - liftoff)
+        u = _SWING_U[:, None, None]
+        np.add(liftoff, cycloid(u) * (touchdown - liftoff), out=swing)
         swing[..., 2] = self._ground_z + lift(u[..., 0], h)
-        return self._to_body(np.concatenate([stroke, swing]), pose)
+        return self._to_body(points, pose)
 
     def _stroke_ok(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
     ) -> bool:
-        return bool(self._feasible(self._neutral_stroke(twist, pose, step_height)).all())
+        """The whole stroke and swing within reach and limits (:meth:`_neutral_stroke`).
+
+        A pure function of its arguments (the geometry and config are frozen), so the
+        answers are kept: controllers send the same twists and poses again and again
+        (``multi``: 994 distinct questions of 1711)."""
+        key = (np.asarray(twist).tobytes(), np.asarray(pose).tobytes(), step_height)
+        ok = self._stroke_memo.get(key)
+        if ok is None:
+            ok = bool(self._feasible(self._neutral_stroke(twist, pose, step_height)).all())
+            if len(self._stroke_memo) >= _STROKE_MEMO_SIZE:
+                self._stroke_memo.clear()
+            self._stroke_memo[key] = ok
+        return ok
 
     @staticmethod
     def _largest_scale(ok: Callable[[float], bool], hint: float = 1.0, tol: float = 0.01) -> float:
@@ -538,15 +553,15 @@ class GaitGenerator:
     def _pose_safe(self, pose: FloatArray) -> bool:
         """True when ``pose`` keeps a stability margin on every stance set of the gait
         (the neutral feet, the COM seen from above)."""
-        return all(self._margin(pose, down, self._neutral) > 0.0 for down in self._stance_sets)
+        return bool((self._margin(pose, self._stance_sets, self._neutral) > 0.0).all())
 
     def _margin(
         self, pose: tuple[float, ...] | FloatArray, down: BoolArray, feet: FloatArray
-    ) -> float:
-        """Stability margin (m) of a pose: the stance feet and the COM, seen from above."""
-        com = np.asarray(self.config.com_body_m)
-        com_w = rotation_rpy(pose[1], pose[2], pose[3]) @ com
-        return float(stability_margin(feet, down, com_w[:2]))
+    ) -> FloatArray:
+        """Stability margin (m) of a pose: the stance feet and the COM, seen from above
+        (``down`` (..., 6): one margin per stance set)."""
+        com_w = rotation_rpy(pose[1], pose[2], pose[3]) @ self._com
+        return stability_margin(feet, down, com_w[:2])
 
     # ------------------------------------------------------------------ tick
     def step(
@@ -597,8 +612,6 @@ class GaitGenerator:
             self._touchdown_twist = (vx, vy, wz)
 
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
-        dx, dy, th = twist_displacement(vx, vy, wz, dt)
-        cos_th, sin_th = math.cos(th), math.sin(th)
         duty, flat = c.table.duty, self._ground_z
         phase, offsets = self.phase, c.table.offsets
         psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
@@ -619,6 +632,9 @@ class GaitGenerator:
                 left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in swinging]
                 self._shorten_steps(swinging, foothold_ok, left)
 
+        # A point of the ground moves in the walking frame opposite the body: it is at
+        # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
+        moved = twist_displacement(vx, vy, wz, dt)
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
         stance: list[bool] = []
@@ -630,8 +646,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = x - dx, y - dy
-                x, y = cos_th * x + sin_th * y, cos_th * y - sin_th * x
+                x, y = to_body_xy(x, y, moved)
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -640,8 +655,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = x - dx, y - dy
-                x, y = cos_th * x + sin_th * y, cos_th * y - sin_th * x
+                x, y = to_body_xy(x, y, moved)
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -654,8 +668,7 @@ class GaitGenerator:
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            lx, ly = plan.lx - dx, plan.ly - dy
-            plan.lx, plan.ly = cos_th * lx + sin_th * ly, cos_th * ly - sin_th * lx
+            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -697,10 +710,10 @@ class GaitGenerator:
         pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
         margin = math.nan
         if pose != prev_pose:  # a new pose: only with a margin
-            margin = self._margin(pose, down, feet_walk)
+            margin = float(self._margin(pose, down, feet_walk))
             if margin <= 0.0:
                 pose = prev_pose  # no margin there: keep the last safe pose
-                margin = self._margin(pose, down, feet_walk)
+                margin = float(self._margin(pose, down, feet_walk))
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
         clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
@@ -746,12 +759,7 @@ class GaitGenerator:
         if foothold_ok is not None:
             self._shorten_steps(legs, foothold_ok, t_left)
         if ground is not None:
-            where = np.concatenate(
-                [
-                    self._seen_now([self._swing_target(i)], t)
-                    for i, t in zip(legs, t_left, strict=True)
-                ]
-            )
+            where = self._seen_now([[self._swing_target(i)] for i in legs], t_left)
             for i, z1 in zip(legs, self._ground_in_walk(ground, where), strict=True):
                 plan = self._plans[i]
                 assert plan is not None
@@ -759,13 +767,14 @@ class GaitGenerator:
                 plan.apex = h + 0.5 * abs(z1 - plan.z0)
                 plan.floor = z1 - MAX_TOUCHDOWN_DEPTH * h
 
-    def _seen_now(self, points: list[tuple[float, float]], t_left: float) -> FloatArray:
-        """Where the ground points under walking-frame ``points`` (xy, m) of ``t_left``
+    def _seen_now(self, points: list[list[tuple[float, float]]], t_left: list[float]) -> FloatArray:
+        """Where the ground points under walking-frame ``points[j]`` (xy, m) of ``t_left[j]``
         seconds from now are now, the body going on at the applied twist: what to ask
-        ``ground`` and ``foothold_ok`` about a touch-down point."""
-        p = np.zeros((len(points), 3))
-        p[:, :2] = points
-        return ground_motion_inverse(p, *self._twist, t_left)[:, :2]
+        ``ground`` and ``foothold_ok`` about a touch-down point. Every leg j at once
+        (:func:`~hexakit.gait.command.ground_motion_inverse` of each, as one
+        :func:`~hexakit.planar.to_world`); the points come back as one ``(k, 2)`` array."""
+        moves = np.array([twist_displacement(*self._twist, t) for t in t_left])  # (legs, 3)
+        return to_world(np.array(points), moves[:, None, :]).reshape(-1, 2)
 
     def _swing_target(self, i: int) -> tuple[float, float]:
         """Where leg i's swing goes (walking frame xy): its step, shortened by the plan."""
@@ -780,9 +789,9 @@ class GaitGenerator:
         # A foot may touch down a little short of its target (early, within the contact
         # tolerance, where the swing moves slowest): each candidate is checked at the
         # target and at points up to FOOTHOLD_SHORT_M back along the step.
-        backs = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES)
+        backs = _FOOTHOLD_BACKS
         pts = []
-        for i, t in zip(legs, t_left, strict=True):
+        for i in legs:
             plan = self._plans[i]
             assert plan is not None
             tx, ty, _ = self._touchdown[i]
@@ -794,8 +803,8 @@ class GaitGenerator:
                 for k in fractions
                 for b in backs
             ]
-            pts.append(self._seen_now(steps, t))
-        ok = np.asarray(foothold_ok(np.concatenate(pts)), dtype=bool).reshape(-1)
+            pts.append(steps)
+        ok = np.asarray(foothold_ok(self._seen_now(pts, t_left)), dtype=bool).reshape(-1)
         m = len(fractions) * len(backs)
         if ok.shape != (len(legs) * m,):
             raise GaitError(
@@ -814,20 +823,17 @@ class GaitGenerator:
     ) -> tuple[FloatArray, FloatArray, BoolArray]:
         """Body-frame feet, their joint angles, and which are reachable with margins."""
         body = feet_walk if not pose.any() else self._to_body(feet_walk, pose)
-        p_leg = _body_to_leg(body, self.geometry)
-        L_sq = (np.hypot(p_leg[:, 0], p_leg[:, 1]) - self._coxa) ** 2 + p_leg[:, 2] ** 2
-        ok: BoolArray = (L_sq >= self._reach_sq[0]) & (L_sq <= self._reach_sq[1])
-        safe = p_leg if ok.all() else np.where(ok[:, None], p_leg, self._neutral_leg)
-        joints = self._ik(safe)
-        ok &= np.all((joints >= self._lim_lo) & (joints <= self._lim_hi), axis=-1)
-        return body, joints, ok
-
-    def _ik(self, p_leg: FloatArray) -> FloatArray:
-        if self.geometry.uniform_legs:
-            return _leg_ik(p_leg, self.geometry.legs[0])
-        return np.stack(
-            [_leg_ik(p_leg[..., i, :], g) for i, g in enumerate(self.geometry.legs)], axis=-2
+        joints, ok = robot_ik_reach(
+            body,
+            self.geometry,
+            reach_margin_m=self._reach_margin_m,
+            check_limits=True,
+            limit_margin_rad=self.config.limit_margin_rad,
         )
+        if not ok.all():  # a leg out of its reach (not only past a limit): the neutral joints
+            out = ~robot_ik_reach(body, self.geometry, reach_margin_m=self._reach_margin_m)[1]
+            joints[out] = self._neutral_q[out]
+        return body, joints, ok
 
 
 def _check_callable(f: object, name: str, where: str) -> None:

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,10 +37,10 @@ from hexakit.kinematics.leg import (
     _ik_angles,
     _leg_fk,
     _leg_ik_reach,
+    _leg_points,
     _reach_terms,
     _solvable,
     _unreachable_message,
-    leg_points,
 )
 
 FloatArray = NDArray[np.float64]
@@ -62,10 +63,11 @@ def rotation_rpy(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> FloatArra
     >>> (rotation_rpy(0.0, 0.0, np.pi / 2) @ [1.0, 0.0, 0.0]).round(12)   # yaw turns x to y
     array([0., 1., 0.])
     """
-    r, p, y = (np.asarray(v, dtype=np.float64) for v in (roll, pitch, yaw))
-    if r.ndim == p.ndim == y.ndim == 0:  # one pose: plain floats are several times faster
-        return _rotation_rpy_scalar(float(r), float(p), float(y))
-    r, p, y = np.broadcast_arrays(r, p, y)
+    if _is_scalar(roll) and _is_scalar(pitch) and _is_scalar(yaw):
+        # One pose: plain floats are several times faster (math.cos and math.sin are
+        # numpy's to the bit).
+        return _rotation_rpy_scalar(float(roll), float(pitch), float(yaw))  # type: ignore[arg-type]
+    r, p, y = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (roll, pitch, yaw)))
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
     R = np.empty((*r.shape, 3, 3))
     R[..., 0, 0] = cy * cp
@@ -80,16 +82,28 @@ def rotation_rpy(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> FloatArra
     return R
 
 
+def _is_scalar(v: ArrayLike) -> bool:
+    """A plain number or a 0-d array (not a sequence)."""
+    return isinstance(v, float | int) or (isinstance(v, np.ndarray) and v.ndim == 0)
+
+
 def _rotation_rpy_scalar(r: float, p: float, y: float) -> FloatArray:
     cr, sr, cp, sp = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
     cy, sy = math.cos(y), math.sin(y)
-    return np.array(
+    R = np.array(
         [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
+            cy * cp,
+            cy * sp * sr - sy * cr,
+            cy * sp * cr + sy * sr,
+            sy * cp,
+            sy * sp * sr + cy * cr,
+            sy * sp * cr - cy * sr,
+            -sp,
+            cp * sr,
+            cp * cr,
         ]
     )
+    return R.reshape(3, 3)
 
 
 def pose_matrix(pose: ArrayLike) -> FloatArray:
@@ -161,11 +175,20 @@ def leg_to_body(points: ArrayLike, geometry: HexapodGeometry) -> FloatArray:
     is accepted too.
     """
     pl = np.asarray(points, dtype=np.float64)
-    mounts, c, s = _mount_terms(geometry)
     if pl.ndim >= 3 and pl.shape[-3:-1] != (6, 3) and pl.shape[-3] == 6:
-        c, s, mounts = c[:, None], s[:, None], mounts[:, None, :]
-    else:
-        pl = as_float_array(pl, "points", "leg_to_body", (6, 3))
+        return _leg_to_body_points(pl, geometry)
+    pl = as_float_array(pl, "points", "leg_to_body", (6, 3))
+    mounts, c, s = _mount_terms(geometry)
+    return _leg_to_body(pl, mounts, c, s)
+
+
+def _leg_to_body_points(pl: FloatArray, geometry: HexapodGeometry) -> FloatArray:
+    """:func:`leg_to_body` of ``(..., 6, k, 3)`` points (k per leg), no checks."""
+    mounts, c, s = _mount_terms(geometry)
+    return _leg_to_body(pl, mounts[:, None, :], c[:, None], s[:, None])
+
+
+def _leg_to_body(pl: FloatArray, mounts: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
     out = np.empty(np.broadcast_shapes(pl.shape, mounts.shape))
     out[..., 0] = c * pl[..., 0] - s * pl[..., 1]
     out[..., 1] = s * pl[..., 0] + c * pl[..., 1]
@@ -277,10 +300,11 @@ def robot_points(
 
     For each leg the rows are the coxa, the femur joint, the knee and the foot, in the
     world frame (or the body frame when ``pose`` is None). This is what a 3D view draws.
+    In the body frame the feet, ``[..., 3, :]``, are :func:`robot_fk`'s to the bit: one
+    call gives a loop both.
     """
     qa = as_float_array(q, "q", "robot_points", (6, 3))
-    pts = np.stack([leg_points(qa[..., i, :], leg) for i, leg in enumerate(geometry.legs)], axis=-3)
-    body = leg_to_body(pts, geometry)
+    body = _leg_to_body_points(_leg_points(qa, *_links(geometry)), geometry)
     if pose is None:
         return body
     shape = body.shape
@@ -444,27 +468,54 @@ def robot_ik_reach(
     (True, array([   0. ,   25.1, -113.7]))
     """
     p_leg = _feet_in_legs(feet, geometry, pose, "robot_ik_reach")
-    margin = np.asarray(reach_margin_m, dtype=np.float64)
-    if margin.shape not in ((), (6,)) or not float(margin.min()) >= 0 or margin.max() == math.inf:
-        raise InputError(
-            "robot_ik_reach: reach_margin_m must be a non-negative length in metres, one "
-            f"or one per leg (6,), got {reach_margin_m!r}"
-        )
+    reach_sq = _reach_bounds_sq(geometry, np.asarray(reach_margin_m, dtype=np.float64))
     if not (math.isfinite(limit_margin_rad) and limit_margin_rad >= 0):
         raise InputError(
             "robot_ik_reach: limit_margin_rad must be a non-negative angle in radians, "
             f"got {limit_margin_rad!r}"
         )
-    reach_sq = None
-    if margin.any():  # lo + margin <= L <= hi - margin, compared as squares
-        lengths = geometry.link_lengths
-        lo = np.abs(lengths[:, 1] - lengths[:, 2]) + margin
-        hi = lengths[:, 1] + lengths[:, 2] - margin
-        reach_sq = (lo * lo, hi * hi)
     q, ok = _leg_ik_reach(p_leg, *_links(geometry), reach_sq)
     if check_limits:
         ok &= _within_limits(q, geometry, limit_margin_rad)
     return q, ok
+
+
+def robot_within_limits(
+    q: ArrayLike, geometry: HexapodGeometry, margin_rad: float = 0.0
+) -> NDArray[np.bool_]:
+    """Which legs have every joint within its limits, narrowed by ``margin_rad`` at both ends.
+
+    Parameters
+    ----------
+    q : (..., 6, 3) array_like, radians
+        Joint angles (NaN angles are not within their limits).
+    geometry : HexapodGeometry
+    margin_rad : float, radians, default 0
+
+    Returns
+    -------
+    (..., 6) bool ndarray
+
+    Examples
+    --------
+    >>> from hexakit.geometry import phantomx
+    >>> robot = phantomx()
+    >>> q = robot_ik(neutral_feet(robot), robot)
+    >>> q[2, 2] = 0.3                                # r3's knee bent down: past its limit
+    >>> robot_within_limits(q, robot)
+    array([ True,  True, False,  True,  True,  True])
+    """
+    try:
+        qa = np.asarray(q, dtype=np.float64)
+    except (TypeError, ValueError):
+        qa = as_float_array(q, "q", "robot_within_limits", (6, 3))  # raises, with the message
+    if qa.ndim < 2 or qa.shape[-2:] != (6, 3):
+        as_float_array(qa, "q", "robot_within_limits", (6, 3))  # raises, with the message
+    if not (isinstance(margin_rad, int | float) and math.isfinite(margin_rad)):
+        raise InputError(
+            f"robot_within_limits: margin_rad must be an angle in radians, got {margin_rad!r}"
+        )
+    return _within_limits(qa, geometry, margin_rad)
 
 
 def _feet_in_legs(
@@ -482,24 +533,69 @@ def _within_limits(
 ) -> NDArray[np.bool_]:
     """(..., 6): every joint of the leg within its limits narrowed by ``margin_rad``
     (NaN angles are not)."""
-    lim = _leg_limits(geometry)
-    inside = (q >= lim[..., 0] + margin_rad) & (q <= lim[..., 1] - margin_rad)
-    return np.asarray(np.all(inside, axis=-1))
+    memo = _memo(geometry)
+    key = ("limits", margin_rad)
+    bounds = memo.get(key)
+    if bounds is None:
+        lim = _leg_limits(geometry)
+        lo, hi = lim[..., 0] + margin_rad, lim[..., 1] - margin_rad
+        lo.flags.writeable = hi.flags.writeable = False
+        bounds = memo[key] = (lo, hi)
+    inside = (q >= bounds[0]) & (q <= bounds[1])
+    return np.asarray(inside.all(axis=-1))
 
 
-_LIMITS: dict[int, tuple[weakref.ref[HexapodGeometry], FloatArray]] = {}
+def _reach_bounds_sq(
+    geometry: HexapodGeometry, margin: FloatArray
+) -> tuple[FloatArray, FloatArray] | None:
+    """(lo², hi²), m², of L (Eq. 9) narrowed by ``margin`` (metres, () or (6,)):
+    |Lf − Lt| + margin ≤ L ≤ Lf + Lt − margin; None for no margin. Checked and made once
+    per geometry and margin."""
+    memo = _memo(geometry)
+    key = ("reach", margin.shape, margin.tobytes())
+    if key in memo:
+        found: tuple[FloatArray, FloatArray] | None = memo[key]
+        return found
+    if margin.shape not in ((), (6,)) or not float(margin.min()) >= 0 or margin.max() == math.inf:
+        raise InputError(
+            "robot_ik_reach: reach_margin_m must be a non-negative length in metres, one "
+            f"or one per leg (6,), got {margin!r}"
+        )
+    bounds = None
+    if margin.any():  # lo + margin <= L <= hi - margin, compared as squares
+        lengths = geometry.link_lengths
+        lo = np.abs(lengths[:, 1] - lengths[:, 2]) + margin
+        hi = lengths[:, 1] + lengths[:, 2] - margin
+        lo_sq, hi_sq = lo * lo, hi * hi
+        lo_sq.flags.writeable = hi_sq.flags.writeable = False
+        bounds = (lo_sq, hi_sq)
+    memo[key] = bounds
+    return bounds
+
+
+_MEMO: dict[int, tuple[weakref.ref[HexapodGeometry], dict[object, Any]]] = {}
+
+
+def _memo(geometry: HexapodGeometry) -> dict[object, Any]:
+    """A cache of arrays derived from ``geometry`` (frozen), dropped with the geometry."""
+    entry = _MEMO.get(id(geometry))
+    if entry is not None and entry[0]() is geometry:
+        return entry[1]
+    key = id(geometry)
+    memo: dict[object, Any] = {}
+    _MEMO[key] = (weakref.ref(geometry, lambda _: _MEMO.pop(key, None)), memo)
+    return memo
 
 
 def _leg_limits(geometry: HexapodGeometry) -> FloatArray:
     """The six legs' joint limits, a read-only (6, 3, 2) array of (min, max) radians,
     made once per geometry (the geometry is frozen)."""
-    entry = _LIMITS.get(id(geometry))
-    if entry is not None and entry[0]() is geometry:
-        return entry[1]
-    lim = np.stack([leg.limits for leg in geometry.legs])
-    lim.flags.writeable = False
-    key = id(geometry)
-    _LIMITS[key] = (weakref.ref(geometry, lambda _: _LIMITS.pop(key, None)), lim)
+    memo = _memo(geometry)
+    lim: FloatArray | None = memo.get("limits")
+    if lim is None:
+        lim = np.stack([leg.limits for leg in geometry.legs])
+        lim.flags.writeable = False
+        memo["limits"] = lim
     return lim
 
 

@@ -17,6 +17,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexakit.planar import rotate_xy
+
 FloatArray = NDArray[np.float64]
 
 
@@ -48,8 +50,8 @@ def fit_rigid_2d(before: ArrayLike, after: ArrayLike) -> tuple[float, float, flo
     >>> [round(v, 9) for v in fit_rigid_2d(feet, after)]
     [0.01, 0.0, 0.0]
     """
-    a = [(float(p[0]), float(p[1])) for p in np.asarray(before, dtype=np.float64)]
-    b = [(float(p[0]), float(p[1])) for p in np.asarray(after, dtype=np.float64)]
+    a = [(p[0], p[1]) for p in np.asarray(before, dtype=np.float64).tolist()]
+    b = [(p[0], p[1]) for p in np.asarray(after, dtype=np.float64).tolist()]
     k = len(a)
     cax, cay = sum(p[0] for p in a) / k, sum(p[1] for p in a) / k
     cbx, cby = sum(p[0] for p in b) / k, sum(p[1] for p in b) / k
@@ -59,8 +61,8 @@ def fit_rigid_2d(before: ArrayLike, after: ArrayLike) -> tuple[float, float, flo
         sxx += bx * ax + by * ay
         sxy += bx * ay - by * ax
     theta = math.atan2(sxy, sxx)
-    c, s = math.cos(theta), math.sin(theta)
-    return cax - (c * cbx - s * cby), cay - (s * cbx + c * cby), theta
+    rx, ry = rotate_xy(cbx, cby, theta)  # R(dθ)·b̄
+    return cax - rx, cay - ry, theta
 
 
 def plane_height_roll_pitch(points: ArrayLike, mask: ArrayLike) -> FloatArray:
@@ -98,13 +100,23 @@ def plane_height_roll_pitch(points: ArrayLike, mask: ArrayLike) -> FloatArray:
     p = np.asarray(points, dtype=np.float64)
     w = np.asarray(mask, dtype=np.float64)
     x, y, z = p[..., 0], p[..., 1], p[..., 2]
-    cols = np.stack([x, y, np.ones_like(x)], axis=-1)  # (..., n, 3)
+    cols = np.ones((*x.shape, 3))  # (..., n, 3): x, y, 1
+    cols[..., 0], cols[..., 1] = x, y
     M = np.einsum("...n,...ni,...nj->...ij", w, cols, cols)
     rhs = np.einsum("...n,...ni,...n->...i", w, cols, z)
     ok = w.sum(axis=-1) >= 3
-    ok &= np.abs(np.linalg.det(np.where(ok[..., None, None], M, np.eye(3)))) > 1e-12
-    M = np.where(ok[..., None, None], M, np.eye(3))
-    rhs = np.where(ok[..., None], rhs, 0.0)
-    a, b, c = np.moveaxis(np.linalg.solve(M, rhs[..., None])[..., 0], -1, 0)
-    out = np.stack([-c / np.sqrt(1 + a * a + b * b), -np.arctan(b), np.arctan(a)], axis=-1)
+    if not ok.all():  # fewer than three points: solve a harmless system there instead
+        M = np.where(ok[..., None, None], M, np.eye(3))
+    ok &= np.abs(np.linalg.det(M)) > 1e-12
+    if not ok.all():  # and where the points are collinear
+        M = np.where(ok[..., None, None], M, np.eye(3))
+        rhs = np.where(ok[..., None], rhs, 0.0)
+    abc = np.linalg.solve(M, rhs[..., None])[..., 0]
+    a, b, c = abc[..., 0], abc[..., 1], abc[..., 2]
+    out = np.empty(abc.shape)
+    np.divide(-c, np.sqrt(1 + a * a + b * b), out=out[..., 0])
+    np.negative(np.arctan(b), out=out[..., 1])
+    np.arctan(a, out=out[..., 2])
+    if ok.all():
+        return out
     return np.asarray(np.where(ok[..., None], out, np.nan))

@@ -16,7 +16,10 @@ from hexakit.kinematics import (
     robot_fk,
     robot_ik,
     robot_ik_reach,
+    robot_points,
 )
+from hexakit.kinematics.body import leg_to_body
+from hexakit.kinematics.leg import leg_fk, leg_points
 
 ROBOT = phantomx()
 #: The PhantomX with unlike legs: the middle pair longer (the one-call path with (6,) links).
@@ -43,6 +46,19 @@ def test_batched_fk_equals_single_calls(q: np.ndarray, robot: HexapodGeometry) -
     batch = robot_fk(q, robot)
     single = np.stack([robot_fk(qi, robot) for qi in q])
     np.testing.assert_array_equal(batch, single)
+
+
+@given(angles, ROBOTS)
+def test_robot_points_of_six_legs_in_one_call_equal_each_leg_alone(
+    q: np.ndarray, robot: HexapodGeometry
+) -> None:
+    """robot_points solves the six legs (and N robots) in one call; each leg alone, with
+    its own lengths, is the reference."""
+    batch = robot_points(q, robot)
+    for n in range(len(q)):
+        legs = np.stack([leg_points(q[n, i], leg) for i, leg in enumerate(robot.legs)])
+        np.testing.assert_array_equal(batch[n], leg_to_body(legs, robot))
+        np.testing.assert_array_equal(robot_points(q[n], robot), batch[n])
 
 
 @given(offsets, ROBOTS)
@@ -112,3 +128,39 @@ def test_reach_ik_in_the_world_frame() -> None:
     q, ok = robot_ik_reach(planted, ROBOT, pose)
     assert ok.all()
     np.testing.assert_allclose(q, q0, atol=1e-9)
+
+
+@given(arrays(np.float64, (5, 3), elements=st.floats(-7.0, 7.0)))
+def test_rotation_of_one_pose_equals_the_batch(rpy: np.ndarray) -> None:
+    """rotation_rpy's plain-float path (one pose) equals its array path to the bit."""
+    from hexakit.kinematics import rotation_rpy
+
+    batch = rotation_rpy(rpy[:, 0], rpy[:, 1], rpy[:, 2])
+    for k, (r, p, y) in enumerate(rpy):
+        np.testing.assert_array_equal(rotation_rpy(float(r), float(p), float(y)), batch[k])
+        np.testing.assert_array_equal(rotation_rpy(np.array(r), p, np.array(y)), batch[k])
+
+
+@settings(max_examples=50)
+@given(st.integers(1, 3000), st.sampled_from([np.nan, np.inf, -np.inf, 1e308]))
+def test_the_finiteness_check_is_the_same_for_small_and_large_arrays(n: int, bad: float) -> None:
+    """as_float_array checks small arrays with a mask and large ones with one sum: the
+    same verdict either way (a huge finite sum that overflows is not refused)."""
+    from hexakit._validate import as_float_array
+
+    a = np.full((n, 3), 1e308 if bad == 1e308 else 1.0)
+    a[n // 2, 1] = bad
+    for x in (a, np.concatenate([a] * 3)):  # n*3 entries and 3 times as many
+        if bad == 1e308:
+            assert as_float_array(x, "x", "test", (3,)) is not None
+        else:
+            with pytest.raises(InputError, match=r"x must be finite; x\["):
+                as_float_array(x, "x", "test", (3,))
+
+
+@given(angles, ROBOTS)
+def test_robot_points_feet_are_robot_fk_to_the_bit(q: np.ndarray, robot: HexapodGeometry) -> None:
+    """The loop may take the feet from robot_points and skip robot_fk (issue 12)."""
+    np.testing.assert_array_equal(robot_points(q, robot)[..., 3, :], robot_fk(q, robot))
+    for leg, qi in zip(robot.legs, q[0], strict=True):
+        np.testing.assert_array_equal(leg_points(qi, leg)[3], leg_fk(qi, leg))
