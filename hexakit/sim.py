@@ -7,7 +7,7 @@ One gait tick (``SimConfig.gait_dt_s``, 100 Hz by default)::
     gait:      targets = gait.step(dt, command, ground) feet (6, 3) body frame + IK joints
     control:   q, q̇    = joints.advance(targets, n)     PID + servo, n servo periods
                                                         (gravity load on the supporting legs)
-    FK:        feet    = robot_fk(q)                    the feet as the joints really are
+    FK:        points  = robot_points(q)                joints and feet (6, 4, 3) as they are
     contact:   rest    = rest_on_ground(feet, pose, ground)   height, roll, pitch, support
     odometry:  twist   = rigid 2D fit of the feet supporting at this tick and the last,
                          seen from above (in the level heading frame)
@@ -232,9 +232,17 @@ def body_band(
     to the highest. An obstacle whose z-range misses it passes under or over the body;
     the feet and shins are the footholds' business (:meth:`World.foot_blocked`).
     """
-    corners = _plate_corners(geometry)
+    points = None if leg_points is None else np.asarray(leg_points, dtype=np.float64)
+    return _band(_plate_corners(geometry), z_m, roll, pitch, points)
+
+
+def _band(
+    plate: FloatArray, z_m: float, roll: float, pitch: float, leg_points: FloatArray | None
+) -> tuple[float, float]:
+    """:func:`body_band` from the plate's corners (:func:`_plate_corners`), unchecked."""
+    corners = plate
     if leg_points is not None:
-        corners = np.concatenate([corners, np.asarray(leg_points)[:, :3].reshape(-1, 3)])
+        corners = np.concatenate([plate, leg_points[:, :3].reshape(-1, 3)])
     # The third row of R(roll, pitch, 0): a body point's world height above the origin.
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
     z = corners @ np.array([-sp, sr * cp, cr * cp]) + z_m
@@ -387,6 +395,7 @@ class Simulation:
         sc, cfg = self.scenario, self.config
         self.rng = np.random.default_rng(cfg.seed)
         self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena, terrain=sc.terrain)
+        self._plate = _plate_corners(self.geometry)
         self.sensors = ProximitySensors(sc.sensors.mounts(self.geometry), self.rng)
         self._sensor_info = tuple(  # what a controller knows of each sensor (body frame)
             SensorInfo(
@@ -505,7 +514,7 @@ class Simulation:
         t0 = time.perf_counter()
         out, load = self._before_joints()
         res = self.joints.advance(out.joints, self.config.servo_substeps, load)
-        self._after_joints(out, res, robot_fk(res.theta, self.geometry))
+        self._after_joints(out, res, robot_points(res.theta, self.geometry))
         self._wall += time.perf_counter() - t0
         return not self.done
 
@@ -530,10 +539,12 @@ class Simulation:
         )
         return out, load
 
-    def _after_joints(self, out: GaitOutput, res: AdvanceResult, feet: FloatArray) -> None:
-        """The tick from the joints on: ``feet`` (6, 3) = robot_fk(res.theta), body frame;
-        contact, odometry, the world step, the log's row and the end of the run."""
+    def _after_joints(self, out: GaitOutput, res: AdvanceResult, points: FloatArray) -> None:
+        """The tick from the joints on, ``points`` (6, 4, 3) being
+        ``robot_points(res.theta)`` (body frame; the feet, ``points[:, 3]``, are
+        ``robot_fk``'s): contact, odometry, the world step, the log's row, the end."""
         cfg, sc = self.config, self.scenario
+        feet = points[:, 3]
         # How the body rests on these feet, where it will be at the end of the tick (the
         # last tick's twist carried on: the odometry below needs the rest to make the move).
         pose = self.world.pose
@@ -551,9 +562,7 @@ class Simulation:
         )
         support = rest.support
         self._attitude = (float(rest.roll), float(rest.pitch))
-        self.robot_band = body_band(
-            self.geometry, float(rest.z_m), *self._attitude, robot_points(res.theta, self.geometry)
-        )
+        self.robot_band = _band(self._plate, float(rest.z_m), *self._attitude, points)
         self.world.set_robot_band(*self.robot_band)  # what the body can hit: its height band
         self._beam_pose = (self._beam_offset(float(rest.z_m), centre), *self._attitude)
         both = support & self._support_prev
@@ -732,8 +741,8 @@ def run_batch(
 
     Every tick, each unfinished run does its sensors, controller and gait; then the
     joints of all of them advance together (:func:`~hexakit.control.advance_together`,
-    one ``(N, 6, 3)`` array) and their feet come from one
-    :func:`~hexakit.kinematics.body.robot_fk` call; then each run does its contact,
+    one ``(N, 6, 3)`` array) and their joint points and feet come from one
+    :func:`~hexakit.kinematics.body.robot_points` call; then each run does its contact,
     odometry, world step and log row. A run that ends (goal, duration, step cap) drops
     out of the next ticks. Every number is computed as :meth:`Simulation.run` computes
     it, so each log equals the log of that run alone, wall time aside (tested).
@@ -802,9 +811,9 @@ def run_batch(
         results = advance_together(
             [s.joints for s in running], [o.joints for o, _ in before], n, [e for _, e in before]
         )
-        feet = robot_fk(np.stack([r.theta for r in results]), robot)
+        points = robot_points(np.stack([r.theta for r in results]), robot)
         for i, (s, (out, _), res) in enumerate(zip(running, before, results, strict=True)):
-            s._after_joints(out, res, feet[i])
+            s._after_joints(out, res, points[i])
         share = (time.perf_counter() - t0) / len(running)
         for s in running:
             s._wall += share

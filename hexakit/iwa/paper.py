@@ -58,7 +58,6 @@ import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, fields
 from enum import Enum
-from functools import cache
 from typing import ClassVar, NamedTuple
 
 import numpy as np
@@ -336,11 +335,20 @@ class PaperIWA:
     #: priority rules read the modes they interrupt from it; ``_enter`` checks each
     #: change against it.
     TRANSITIONS: ClassVar[tuple[Transition, ...]] = PAPER_TRANSITIONS
+    _sources_kept: ClassVar[tuple[tuple[Transition, ...], dict[str, frozenset[Mode]]]]
 
     @classmethod
     def sources(cls, rule: str) -> frozenset[Mode]:
         """The modes ``rule`` (e.g. ``"R1"``) leaves, from :attr:`TRANSITIONS`."""
-        return _sources(cls.TRANSITIONS, rule)
+        kept: tuple[tuple[Transition, ...], dict[str, frozenset[Mode]]] | None
+        kept = cls.__dict__.get("_sources_kept")  # this class's own, for its own table
+        if kept is None or kept[0] is not cls.TRANSITIONS:
+            kept = (cls.TRANSITIONS, {})
+            cls._sources_kept = kept
+        found = kept[1].get(rule)
+        if found is None:
+            found = kept[1][rule] = _sources(cls.TRANSITIONS, rule)
+        return found
 
     @classmethod
     def transition(cls, from_mode: Mode, to_mode: Mode, cause: str) -> Transition:
@@ -534,7 +542,6 @@ class PaperIWA:
         )
 
 
-@cache
 def _sources(table: tuple[Transition, ...], rule: str) -> frozenset[Mode]:
     return frozenset(t.from_mode for t in table if t.rule == rule)
 
