@@ -599,10 +599,8 @@ class GaitGenerator:
 
         # Slew the applied twist toward the (feasible) target.
         lin, ang = c.max_linear_accel_mps2 * dt, c.max_angular_accel_radps2 * dt
-        vx, vy, wz = (
-            _toward(a, b, m)
-            for a, b, m in zip(self._twist, target.twist, (lin, lin, ang), strict=True)
-        )
+        (vx0, vy0, wz0), (tvx, tvy, twz) = self._twist, target.twist
+        vx, vy, wz = _toward(vx0, tvx, lin), _toward(vy0, tvy, lin), _toward(wz0, twz, ang)
         self._twist = (vx, vy, wz)
         retarget = (vx, vy, wz) != self._touchdown_twist
         if retarget:
@@ -729,7 +727,7 @@ class GaitGenerator:
             clipped = True
         self._feet = feet_walk.tolist()
         self._swing_s = swing_s
-        self._pose = tuple(float(v) for v in pose_arr)
+        self._pose = tuple(pose_arr.tolist())
         return GaitOutput(
             feet=body,
             stance=down,
