@@ -114,6 +114,16 @@ class _Maps(NamedTuple):
     """(2m, 1): |row| above this touches a limit (torque rows, then speed rows)."""
 
 
+def _stretch(touched: list[bool]) -> tuple[int, int]:
+    """(j, run): the first period j that touches a limit, and the end of the run of
+    touching periods from it (``touched[j:run]`` all True)."""
+    j = touched.index(True) if True in touched else 0  # (none: a NaN state; run one)
+    run = j + 1
+    while run < len(touched) and touched[run]:
+        run += 1
+    return j, run
+
+
 class JointBank:
     """PID + servo for every joint, integrated at ``servo_dt``.
 
@@ -413,17 +423,22 @@ class JointBank:
         zt = z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, 7, R·J) view
         Y = maps.predict @ zt  # (3, rows, R·J)
         size = np.abs(Y[:, : 2 * n])  # |u_j| for j < n, then |ω_j| for 0 < j <= n
+        servo = self.servo
+        quiet_all = (
+            size[:, :n].max() <= servo.torque_limit_nm
+            and size[:, n:].max() <= servo.speed_limit_radps
+        )
+        if robots == 1 and not quiet_all:  # one robot, touching a limit
+            over1 = (size.max(axis=(0, 2)) > maps.limits[:, 0]).tolist()
+            j, run = _stretch([a or b for a, b in zip(over1[:n], over1[n:], strict=True)])
+            return self._run_stretch(z, Y, j, run, n, iae)
         if iae is not None:
             iae = iae.copy()  # the caller's array is not changed
         out = np.empty(z.shape)
         out[5:] = z[5:]
         theta_k = Y[:, 2 * n + 5 :]
         final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0).reshape(5, robots, legs, 3)
-        servo = self.servo
-        if (
-            size[:, :n].max() <= servo.torque_limit_nm
-            and size[:, n:].max() <= servo.speed_limit_radps
-        ):  # no joint of any robot touches a limit: the maps alone
+        if quiet_all:  # no joint of any robot touches a limit: the maps alone
             out[:5] = final
             if iae is not None:
                 iae += self._iae_of(theta_k, zt[:, 5:6], robots, legs)
@@ -432,21 +447,13 @@ class JointBank:
         over = per_robot > maps.limits  # |u_j| over the torque limit, |ω_j| the speed's
         touched = over[:n] | over[n:]  # (n, R): period j touches a limit
         quiet = ~touched.any(axis=0)
-        n_quiet = int(quiet.sum())
-        if n_quiet:
+        if quiet.any():
             out[:5, quiet] = final[:, quiet]
             if iae is not None:
                 iae[quiet] += self._iae_of(theta_k, zt[:, 5:6], robots, legs)[quiet]
         groups: dict[tuple[int, int], list[int]] = {}
         for i in np.flatnonzero(~quiet).tolist():
-            j = int(np.argmax(touched[:, i]))  # the first period that touches
-            run = j + 1
-            while run < n and touched[run, i]:
-                run += 1
-            groups.setdefault((j, run), []).append(i)
-        if len(groups) == 1 and not n_quiet:  # every robot the same way (one robot alone)
-            ((j, run),) = groups
-            return self._run_stretch(z, Y, j, run, n, iae)
+            groups.setdefault(_stretch(touched[:, i].tolist()), []).append(i)
         cols = Y.reshape(3, -1, robots, legs)
         for (j, run), members in groups.items():
             idx = np.array(members)

@@ -66,9 +66,12 @@ a raised step height is lowered, by its own). The scale is reported in
 :class:`GaitOutput`, and ``clipped`` is True; an :class:`~hexakit.errors.UnreachableError`
 never escapes mid-walk. The check is made for flat ground: on a slope the body levels
 to the ground, so the feet sit where they would on the flat. A last check each tick
-holds any target that a transient (or rough ground) would still take outside the reach
-at its previous, reachable place. Velocities and pose offsets are slewed toward the
-command with bounded rates, so foot targets stay continuous whatever the command does.
+catches what a transient (or rough ground, or a shortened step) would still take
+outside the reach: a foot on the ground that would leave its reach stalls the body for
+that tick (its feet stay where they stand, the twist starts again from rest), and a
+swinging foot is held at its previous, reachable place. Velocities and pose offsets
+are slewed toward the command with bounded rates, so foot targets stay continuous
+whatever the command does.
 
 Measured limits (PhantomX, flat ground, the whole loop; ``benchmarks/gait_limits.py``):
 the lowest body that still walks at full speed is 1.5 cm down (0.095 m: 0.092 m/s of
@@ -102,7 +105,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_body_xy, to_world
+from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -639,6 +642,7 @@ class GaitGenerator:
         swing_s: list[float] = []
         probe: list[int] = []  # legs to check against the ground under them
         touchdown, plans = self._touchdown, self._plans
+        carried: list[int] = []  # legs fixed on the ground horizontally: moved with it
         for i, (x, y, z) in enumerate(self._feet):
             plan = plans[i]
             if self._stance[i]:
@@ -648,6 +652,7 @@ class GaitGenerator:
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
+                carried.append(i)
                 continue
             assert plan is not None  # a leg in the air has a plan (made at lift-off)
             if not in_swing[i]:
@@ -658,6 +663,7 @@ class GaitGenerator:
                 stance.append(False)
                 swing_s.append(1.0)
                 probe.append(i)
+                carried.append(i)
                 continue
             # Swing: cover the cycloid's share of the remaining way to touch-down.
             u, s_new = float(u_all[i]), s_all[i]
@@ -715,6 +721,21 @@ class GaitGenerator:
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
         clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
+        if not ok.all() and any(not ok[i] for i in carried):
+            # A foot on the ground would leave its reach (a shortened step's stance runs
+            # past the stroke's end): the body cannot go on, so it stalls for this tick.
+            # Holding that foot in the walking frame while the body moved would slide it
+            # over the ground; with the body still, every foot on the ground stays where
+            # it was (each lift-off point too), and the twist starts again from rest.
+            prev = self._feet
+            for i in carried:
+                feet_walk[i, 0], feet_walk[i, 1] = prev[i][0], prev[i][1]
+            for plan in plans:
+                if plan is not None:
+                    plan.lx, plan.ly = to_world_xy(plan.lx, plan.ly, moved)
+            self._twist = (0.0, 0.0, 0.0)
+            body, joints, ok = self._solve(feet_walk, pose_arr)
+            clipped = True
         if not ok.all():
             # A transient would take a foot out of reach: hold it where it was on the
             # previous tick (which was reachable). Holding never jumps.

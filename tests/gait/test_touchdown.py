@@ -164,6 +164,10 @@ def test_a_blocked_foothold_shortens_the_step() -> None:
 # the disk; and one landing a few mm short of a checked point.
 @example([(0.30078125, 0.125)], 0.03125, 0.0, 1.0, 0.0625, 0.0)
 @example([(0.421875, -0.125)], 0.03125, 0.0, 1.0, 0.07421875, 0.0)
+# And a stance foot at the end of its reach (a shortened step turning): it used to be held
+# in the walking frame while the body went on, sliding 0.3 mm up the slope under it; now
+# the body stalls for the tick.
+@example([(0.4375, 0.0)], 0.0390625, 0.01171875, 1.0, 0.09375, 0.25)
 @given(
     st.lists(st.tuples(st.floats(0.3, 0.8), st.floats(-0.3, 0.3)), max_size=4),
     st.floats(0.01, 0.04),
