@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexakit.gait.command import MotionCommand
+from hexakit.planar import to_world_xy
 
 FloatArray = NDArray[np.float64]
 
@@ -143,8 +144,6 @@ class Observation:
         ``pose``. With ``spread_rad`` > 0 it is placed across the whole cone, a point
         every ``spread_rad`` or less at the same distance (the conservative reading).
         """
-        x, y, yaw = self.pose
-        c, s = math.cos(yaw), math.sin(yaw)
         pts = []
         planar = self.planar()
         for info, d in zip(planar.sensor_geometry(), planar.distances, strict=True):
@@ -155,7 +154,7 @@ class Observation:
             for off in offsets:
                 bx = info.x_m + d * math.cos(info.bearing_rad + off)
                 by = info.y_m + d * math.sin(info.bearing_rad + off)
-                pts.append((x + c * bx - s * by, y + s * bx + c * by))
+                pts.append(to_world_xy(bx, by, self.pose))
         return np.array(pts, dtype=np.float64).reshape(-1, 2)
 
 

@@ -22,6 +22,7 @@ from hexakit.errors import InputError
 from hexakit.files import output_file
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.kinematics.body import robot_points
+from hexakit.planar import to_world
 from hexakit.plots.common import (
     body_outline_world,
     draw_arena,
@@ -173,8 +174,7 @@ class AnimationFrames:
             dynamic.extend(ax.plot(log.pose[: k + 1, 0], log.pose[: k + 1, 1], "b-", lw=1))
             outline = body_outline_world(geo, pose)
             dynamic.extend(ax.fill(outline[:, 0], outline[:, 1], color="tab:blue", alpha=0.6))
-            c, s = math.cos(pose[5]), math.sin(pose[5])
-            mnt = geo.mount_array[:, :2] @ np.array([[c, s], [-s, c]]) + pose[:2]
+            mnt = to_world(geo.mount_array[:, :2], (pose[0], pose[1], pose[5]))
             feet = log.feet_world[k]
             for i in range(6):
                 dynamic.extend(

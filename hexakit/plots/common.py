@@ -28,6 +28,7 @@ from hexakit.errors import ScenarioError
 from hexakit.files import write_atomically
 from hexakit.geometry import HexapodGeometry
 from hexakit.iwa import IWAParams
+from hexakit.planar import to_world, to_world_xy
 from hexakit.world.obstacles import Obstacle
 from hexakit.world.scenario import GaitOptions, Scenario, parse_scenario
 from hexakit.world.sensors import SensorMount, beam_rays
@@ -262,9 +263,7 @@ def readable_window(
 
 def body_outline_world(geometry: HexapodGeometry, pose: FloatArray) -> FloatArray:
     """The body plate's outline in the world, ``(k, 2)``, for a pose (x, y, ..., yaw)."""
-    out = np.array(geometry.outline)
-    c, s = math.cos(pose[5]), math.sin(pose[5])
-    return np.asarray(out @ np.array([[c, s], [-s, c]]) + pose[:2])
+    return to_world(np.array(geometry.outline), (pose[0], pose[1], pose[5]))
 
 
 def draw_robot_top(
@@ -278,8 +277,7 @@ def draw_robot_top(
     artists: list[object] = []
     outline = body_outline_world(geometry, pose)
     artists += ax.fill(outline[:, 0], outline[:, 1], color="tab:blue", alpha=0.5, zorder=4)
-    c, s = math.cos(pose[5]), math.sin(pose[5])
-    mounts = geometry.mount_array[:, :2] @ np.array([[c, s], [-s, c]]) + pose[:2]
+    mounts = to_world(geometry.mount_array[:, :2], (pose[0], pose[1], pose[5]))
     for i in range(6):
         artists += ax.plot(
             [mounts[i, 0], feet_world[i, 0]],
@@ -307,10 +305,9 @@ def sensor_rays(
 ) -> FloatArray:
     """Segments ``(n, 2, 2)`` from each sensor to its reading along the beam's centre, seen
     from above (a tilted beam's reading d reaches d·cos(tilt) across the ground)."""
-    c, s = math.cos(pose[5]), math.sin(pose[5])
     out = np.empty((len(mounts), 2, 2))
     for k, (m, d) in enumerate(zip(mounts, readings, strict=True)):
-        sx, sy = pose[0] + c * m.x - s * m.y, pose[1] + s * m.x + c * m.y
+        sx, sy = to_world_xy(m.x, m.y, (pose[0], pose[1], pose[5]))
         a = pose[5] + m.yaw
         h = d * math.cos(m.tilt) if m.tilt else d
         out[k] = [[sx, sy], [sx + h * math.cos(a), sy + h * math.sin(a)]]

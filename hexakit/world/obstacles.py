@@ -17,6 +17,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexakit.planar import to_world
+
 FloatArray = NDArray[np.float64]
 
 
@@ -37,8 +39,7 @@ class Box:
         """Corners ``(4, 2)``, counter-clockwise, metres."""
         hw, hd = 0.5 * self.width, 0.5 * self.depth
         local = np.array([[hw, -hd], [hw, hd], [-hw, hd], [-hw, -hd]])
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        return np.asarray(local @ np.array([[c, s], [-s, c]]) + [self.x, self.y])
+        return to_world(local, (self.x, self.y, self.yaw))
 
     @property
     def centre(self) -> tuple[float, float]:

@@ -59,6 +59,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexakit.errors import InputError
 from hexakit.geometry import HexapodGeometry
 from hexakit.kinematics.body import neutral_feet
+from hexakit.planar import rotate_xy
 from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, Prisms
 from hexakit.world.terrain import FlatGround, Terrain
 
@@ -305,8 +306,7 @@ class World:
         lags the feet by one world step (10 ms at the default rate).
         """
         vx, vy, wz = twist_body
-        c, s = math.cos(self.body.angle), math.sin(self.body.angle)
-        self.control.velocity = (c * vx - s * vy, s * vx + c * vy)
+        self.control.velocity = rotate_xy(vx, vy, self.body.angle)  # body → world frame
         self.control.angular_velocity = wz
         self.space.step(dt)
         self.time_s += dt
