@@ -294,8 +294,13 @@ class _Columns:
         self.state = np.empty(c, dtype=np.int16)
         self.clearance = np.empty(c)
         self.clipped = np.empty(c, dtype=bool)
-        self.feet_heading = np.empty((c, 6, 2))  # the feet seen from above (heading frame)
-        self.com_xy = np.empty((c, 2))  # the centre of mass seen from above
+        self.margin = np.empty(c)  # filled a block of BLOCK_TICKS rows at a time
+        # The feet and the centre of mass seen from above (heading frame) of the rows of
+        # the block not yet done: the margin is computed a block at a time, vectorised,
+        # rather than kept as 14 more numbers a row (37 MB an hour).
+        self.feet_heading = np.empty((BLOCK_TICKS, 6, 2))
+        self.com_xy = np.empty((BLOCK_TICKS, 2))
+        self.block_start = 0  # the first row of the block not yet done
         self.state_names: dict[str, int] = {}
 
     _ARRAYS = (
@@ -312,8 +317,7 @@ class _Columns:
         "state",
         "clearance",
         "clipped",
-        "feet_heading",
-        "com_xy",
+        "margin",
     )
 
     def _grow(self) -> None:
@@ -337,6 +341,18 @@ class _Columns:
         if self.n == len(self.t):
             self._grow()
         return self.n
+
+    def margins(self, rows: int) -> None:
+        """The stability margin of the block's rows up to ``rows`` (of the supporting
+        feet, projected along gravity); a full block is done and the next one begins."""
+        i = self.block_start
+        m = rows - i
+        if m > 0:
+            self.margin[i:rows] = stability_margin(
+                self.feet_heading[:m], self.stance[i:rows], self.com_xy[:m]
+            )
+        if m == BLOCK_TICKS:
+            self.block_start = rows
 
 
 def _geometry_dict(geometry: HexapodGeometry) -> dict[str, Any]:
@@ -593,13 +609,16 @@ class Simulation:
         cols.joint_velocity[k] = res.omega
         cols.feet_body[k] = feet
         cols.stance[k] = support
-        cols.feet_heading[k] = rest.feet_heading[:, :2]
-        cols.com_xy[k] = _level_xy(self._com, *self._attitude)
+        b = k - cols.block_start
+        cols.feet_heading[b] = rest.feet_heading[:, :2]
+        cols.com_xy[b] = _level_xy(self._com, *self._attitude)
         cols.readings[k] = self.readings
         cols.state[k] = cols.state_code(self.brain.state)
         cols.clearance[k] = self.world.clearance()
         cols.clipped[k] = out.clipped
         cols.n = k + 1  # the row is complete: an interrupt before here leaves it out
+        if b + 1 == BLOCK_TICKS:
+            cols.margins(k + 1)
 
         if math.hypot(sc.goal[0] - x, sc.goal[1] - y) <= sc.goal[2] and not self.reached_goal:
             self.reached_goal, self.time_to_goal_s = True, self.time_s
@@ -675,17 +694,8 @@ class Simulation:
         if T == 0:
             raise HexakitError("the simulation has not been stepped yet: nothing to log")
         feet_body = cols.feet_body[:T]
-        heading, com_xy, stance = cols.feet_heading[:T], cols.com_xy[:T], cols.stance[:T]
-        margin = np.concatenate(  # of the supporting feet, projected along gravity
-            [
-                stability_margin(
-                    heading[i : i + BLOCK_TICKS],
-                    stance[i : i + BLOCK_TICKS],
-                    com_xy[i : i + BLOCK_TICKS],
-                )
-                for i in range(0, T, BLOCK_TICKS)
-            ]
-        )
+        cols.margins(T)  # the rows of the block not yet done
+        margin = cols.margin[:T]
         contacts = self.world.contacts
         events = list(getattr(self.brain, "events", ()))
         maps = list(self.maps)
@@ -704,7 +714,7 @@ class Simulation:
             joint_angle=cols.joint_angle[:T],
             joint_velocity=cols.joint_velocity[:T],
             feet_body=feet_body,
-            stance=stance,
+            stance=cols.stance[:T],
             readings=cols.readings[:T],
             sensor_names=np.array(self.sensors.names),
             controller_state=cols.states(),

@@ -17,7 +17,7 @@ from hexakit.kinematics.body import robot_points
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.sim import SimConfig, SimLog, Simulation, body_band, fit_rigid_2d, metrics
-from hexakit.world import parse_scenario
+from hexakit.world import load_scenario, parse_scenario
 
 EMPTY = """
 name = "empty"
@@ -315,3 +315,24 @@ def test_the_body_moves_as_a_3d_rigid_body_simulation_says() -> None:
     row = reference.compare(MotionCommand.forward(0.1), "walk", duration_s=5.0)
     assert row.error < 0.05
     assert row.reference.dx == pytest.approx(0.1, rel=0.1)  # the reference walks, too
+
+
+def test_the_margin_done_block_by_block_is_the_margin_of_the_whole_run(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The log keeps the stability margin a block of rows at a time (not the feet seen
+    from above for every row): blocks of 64 rows give the numbers one block of the whole
+    run gives, and a log taken mid-run holds the rows so far."""
+    import hexakit.sim as sim_module
+
+    config = SimConfig(max_steps=300)
+    whole = Simulation(load_scenario("front-right"), config=config).run()
+    monkeypatch.setattr(sim_module, "BLOCK_TICKS", 64)
+    sim = Simulation(load_scenario("front-right"), config=config)
+    for _ in range(100):
+        sim.step()
+    early = sim.log().stability_margin.copy()
+    blocks = sim.run()
+    np.testing.assert_array_equal(blocks.stability_margin, whole.stability_margin)
+    np.testing.assert_array_equal(early, whole.stability_margin[:100])
+    assert np.isfinite(whole.stability_margin).all() and whole.stability_margin.min() > 0
