@@ -1,7 +1,6 @@
 """Many robots stepped together: ``hexakit.sim.run_batch`` at N = 1, 8, 64, 256 (issue 12).
 
-For each N, N runs (the built-in scenes in turn: the paper's four, ``confined`` and the
-2.5D ones, with their own controllers) are stepped together for ``--seconds`` simulated
+For each N, N runs (the built-in scenes in turn, each with its own controller) are stepped together for ``--seconds`` simulated
 seconds each, and the CPU time per robot-tick and the real-time factor per robot are
 printed, beside the same runs one after another with :meth:`Simulation.run` (at N = 8:
 the per-robot cost alone). The goal of issue 12 is ≥ 500× real time per robot at N = 256
@@ -24,21 +23,10 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse
 import time
 
-SCENES = (
-    "front-right",
-    "front-left",
-    "front",
-    "multi",
-    "confined",
-    "low-bar",
-    "table",
-    "ramp",
-    "rough",
-)
-
 
 def main() -> None:
     from hexakit.sim import SimConfig, Simulation, load, run_batch
+    from hexakit.world.scenario import BUILTIN_SCENARIOS
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="1,8,64,256", help="comma-separated N")
@@ -46,7 +34,7 @@ def main() -> None:
     args = parser.parse_args()
     sizes = [int(v) for v in args.sizes.split(",")]
     config = SimConfig(max_steps=round(args.seconds / SimConfig().gait_dt_s))
-    scenes = [load(name) for name in SCENES]
+    scenes = [load(name) for name in BUILTIN_SCENARIOS]
     print(f"load average {os.getloadavg()[0]:.2f}; {args.seconds:g} simulated s per run")
 
     t0 = time.process_time()
