@@ -1,8 +1,8 @@
 """Many robots stepped together: ``hexakit.sim.run_batch`` at N = 1, 8, 64, 256 (issue 12).
 
-For each N, N runs (the built-in scenes in turn, each with its own controller) are stepped together for ``--seconds`` simulated
-seconds each, and the CPU time per robot-tick and the real-time factor per robot are
-printed, beside the same runs one after another with :meth:`Simulation.run` (at N = 8:
+For each N, N runs (the built-in scenes in turn, each with its own controller) are
+stepped together for ``--seconds`` simulated seconds each, and the CPU time per
+robot-tick and the real-time factor per robot are printed, beside the same runs one after another with :meth:`Simulation.run` (at N = 8:
 the per-robot cost alone). The goal of issue 12 is ≥ 500× real time per robot at N = 256
 on one core. Run:
 
