@@ -23,6 +23,7 @@ from hexakit.world.sensors import (
     SensorMount,
     front_extras,
     paper_layout,
+    side_extras,
 )
 from hexakit.world.terrain import FlatGround, Heightmap, Ramp, Rough, Terrain
 from hexakit.world.world import (
@@ -64,4 +65,5 @@ __all__ = [
     "paper_layout",
     "parse_scenario",
     "robot_radius",
+    "side_extras",
 ]
