@@ -33,6 +33,7 @@ Every function broadcasts over leading axes: feet ``(..., 6, 3)``, poses ``(...,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from itertools import combinations
 from typing import NamedTuple
@@ -67,6 +68,7 @@ then applied to first order (its error, the turn squared times a leg's reach, is
 1e-8 m)."""
 
 _TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
+_TRIPLE_LIST = _TRIPLES.tolist()
 _NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])  # the cross product's index cycles
 
 
@@ -145,6 +147,52 @@ def _facet(d: FloatArray, com_xy: FloatArray) -> tuple[FloatArray, FloatArray, F
         np.where(found, best[..., 1], 0.0),
         np.where(found, best[..., 2], lowest),
     )
+
+
+def _facet_one(
+    x: list[float], y: list[float], z: list[float], cx: float, cy: float
+) -> tuple[float, float, float] | None:
+    """:func:`_facet` for one robot in plain floats: the points d_i = (x_i, y_i, z_i) and
+    the COM (cx, cy), with the very same operations on every triple, so the same facet
+    to the bit. None when :func:`_facet` must decide (no facet found, or a NaN or
+    infinite depth: its argmax has rules of its own for those).
+
+    :func:`_facet` picks, of the lower-hull triples, the first (in triple order) of those
+    whose triangle holds the COM the deepest (the largest smallest barycentric
+    coordinate). So the depths come first, from x and y alone; then the triples from the
+    deepest down get the plane and the lower-hull test (every foot on or above the
+    plane), and the first that passes is the facet: the others could not be picked."""
+    found = []  # (−depth, triple number, a, b, nz) of every triple with an area
+    for t, (i, j, k) in enumerate(_TRIPLE_LIST):
+        x0, y0 = x[i], y[i]
+        ax, ay, bx, by = x[j] - x0, y[j] - y0, x[k] - x0, y[k] - y0
+        nz = ax * by - ay * bx  # the triangle's doubled area seen from above
+        if not abs(nz) > 1e-12:
+            continue  # no area: never a facet
+        # Barycentric coordinates of the COM in the triangle.
+        rx, ry = cx - x0, cy - y0
+        u = (rx * by - ry * bx) / nz
+        v = (ax * ry - ay * rx) / nz
+        depth = min(u, v, 1.0 - u - v)
+        if not -math.inf < depth:
+            return None  # NaN or −inf
+        found.append((-depth, t, ax, ay, bx, by, nz))
+    found.sort()  # the deepest first; of equal depths, the first triple first
+    for _, t, ax, ay, bx, by, nz in found:
+        i, j, k = _TRIPLE_LIST[t]
+        # The plane z = A·x + B·y + C through the triple (normal a × b).
+        x0, y0, z0 = x[i], y[i], z[i]
+        az, bz = z[j] - z0, z[k] - z0
+        A = -(ay * bz - az * by) / nz
+        B = -(az * bx - ax * bz) / nz
+        C = z0 - A * x0 - B * y0
+        # Every foot on or above the plane: a facet of the lower hull.
+        for xm, ym, zm in zip(x, y, z, strict=True):
+            if not zm >= A * xm + B * ym + C - 1e-9:
+                break
+        else:
+            return A, B, C
+    return None
 
 
 def _pick(rows: FloatArray, index: NDArray[np.intp]) -> FloatArray:
@@ -289,6 +337,8 @@ def _rest(
     """:func:`rest_on_ground` on checked arrays of one shape (the loop calls this).
 
     Without ``with_margin`` the margin is NaN (the sim computes it for the whole log)."""
+    if feet.ndim == 2:
+        return _rest_one(feet, pa, ground, roll, pitch, com, tolerance_m, with_margin)
     yaw_cs = _yaw_cs(pa)
     for i in range(REST_ITERATIONS + 1):
         f, g, below, R = _heading_points(feet, pa, roll, pitch, ground, yaw_cs)
@@ -323,3 +373,67 @@ def _rest(
     else:
         margin = np.full(z.shape, np.nan)
     return Rest(z, z - below, roll, pitch, support, margin, g, clearance, f)
+
+
+def _rest_one(
+    feet: FloatArray,
+    pa: FloatArray,
+    ground: Ground,
+    roll: FloatArray,
+    pitch: FloatArray,
+    com: FloatArray,
+    tolerance_m: float,
+    with_margin: bool,
+) -> Rest:
+    """:func:`_rest` for one robot (feet (6, 3), pose (3,)), the scalars as plain floats:
+    the same operations in the same order, so the same answer to the bit, without
+    numpy's cost on arrays of six."""
+    c, s = (float(v[0]) for v in _yaw_cs(pa))
+    px, py = float(pa[0]), float(pa[1])
+    for i in range(REST_ITERATIONS + 1):
+        # The feet in the heading frame (tilted by the roll and pitch, not the yaw).
+        R = rotation_rpy(roll, pitch, 0.0)
+        f = np.einsum("...ij,...kj->...ki", R, feet)
+        fl = f.tolist()
+        # One question to the ground: the six feet and, last, the body centre (0, 0).
+        wx = [px + c * fx - s * fy for fx, fy, _ in fl]
+        wy = [py + s * fx + c * fy for fx, fy, _ in fl]
+        wx.append(px + c * 0.0 - s * 0.0)
+        wy.append(py + s * 0.0 + c * 0.0)
+        g = np.asarray(ground(np.array(wx), np.array(wy)), dtype=np.float64)
+        if g.shape != (7,):
+            g = np.broadcast_to(g, (7,))
+        gl = g.tolist()
+        # d = (x, y, z − g): the feet's heights above the ground under them.
+        x = [p[0] for p in fl]
+        y = [p[1] for p in fl]
+        z = [p[2] - gk for p, gk in zip(fl, gl, strict=False)]
+        com_xy = (R @ com)[:2]
+        cx, cy = float(com_xy[0]), float(com_xy[1])
+        abc = _facet_one(x, y, z, cx, cy)
+        if abc is None:  # no facet, or NaN: the general rules
+            fA, fB, fC = _facet(np.array([x, y, z]).T, com_xy)
+            abc = (float(fA), float(fB), float(fC))
+        A, B, C = abc
+        # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
+        Rn = rotation_rpy(-B, A, 0.0) @ R
+        pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
+        roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
+        if i == REST_ITERATIONS or (abs(A) < REST_LINEAR_RAD and abs(B) < REST_LINEAR_RAD):
+            break
+    # The last turn, to first order: each point d lowered by its height above the
+    # facet's plane, and the feet moved by ω × f (see _rest).
+    clearance = [zk - (A * xk + B * yk + C) for xk, yk, zk in zip(x, y, z, strict=True)]
+    wxt, wyt = -B, A
+    feet_heading = np.array(
+        [[fx + wyt * fz, fy + -wxt * fz, fz + (wxt * fy - wyt * fx)] for fx, fy, fz in fl]
+    )
+    clear = np.array(clearance)
+    support = clear <= tolerance_m
+    zm = np.float64(-C)
+    if with_margin:  # the COM moves by the turn too
+        shift = np.array([A * com[2], B * com[2]])
+        margin = np.asarray(stability_margin(feet_heading[:, :2], support, com_xy + shift))
+    else:
+        margin = np.full((), np.nan)
+    return Rest(zm, zm - g[6], roll, pitch, support, margin, g[:6], clear, feet_heading)

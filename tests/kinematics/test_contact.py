@@ -131,3 +131,38 @@ def test_bad_input_is_refused() -> None:
         rest_on_ground(np.zeros((5, 3)), [0, 0, 0], flat)
     with pytest.raises(InputError, match=r"tolerance_m must be a height in metres in \(0, 0.1\)"):
         rest_on_ground(neutral_feet(ROBOT), [0, 0, 0], flat, tolerance_m=-1.0)
+
+
+def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
+    """_rest's one-robot path (plain floats) gives the batched numpy path's answer
+    bit for bit: bumpy and flat ground (ties between coplanar triples), tilted starts,
+    an off-centre COM, and collinear feet (no facet: the general rules)."""
+    from hexakit.kinematics.contact import _rest
+
+    rng = np.random.default_rng(7)
+
+    def bumpy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return 0.02 * np.sin(3 * x) * np.cos(2 * y)
+
+    line = np.array([[0.1 * k, 0.0, -H] for k in range(6)])
+    for n in range(300):
+        feet = neutral_feet(ROBOT) + rng.uniform(-0.01, 0.01, (6, 3)) * (n % 3 != 0)
+        if n % 50 == 0:
+            feet = line
+        pose = rng.uniform(-1, 1, 3)
+        roll, pitch = rng.normal(0, 0.05, 2) * (n % 2)
+        com = np.array([0.01, -0.02, 0.03]) if n % 4 == 1 else np.zeros(3)
+        ground = flat if n % 3 == 0 else bumpy
+        args = (ground, np.array(roll), np.array(pitch), com, CONTACT_TOLERANCE_M)
+        one = _rest(feet, pose, *args)
+        batch = _rest(
+            feet[None],
+            pose[None],
+            ground,
+            *(np.array([v]) for v in (roll, pitch)),
+            com,
+            CONTACT_TOLERANCE_M,
+        )
+        for field, a, b in zip(one._fields, one, batch, strict=True):
+            assert np.array_equal(np.asarray(a), np.asarray(b)[0], equal_nan=True), (n, field)
+            assert np.shape(a) == np.shape(b)[1:], (n, field)
