@@ -33,7 +33,6 @@ Every function broadcasts over leading axes: feet ``(..., 6, 3)``, poses ``(...,
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from itertools import combinations
 from typing import NamedTuple
@@ -154,29 +153,29 @@ def _facet_one(
 ) -> tuple[float, float, float] | None:
     """:func:`_facet` for one robot in plain floats: the points d_i = (x_i, y_i, z_i) and
     the COM (cx, cy), with the very same operations on every triple, so the same facet
-    to the bit. None when :func:`_facet` must decide (no facet found, or a NaN or
-    infinite depth: its argmax has rules of its own for those).
+    to the bit. None when :func:`_facet` must decide: no facet found, or x, y not all
+    below 1e100 in size (NaN or overflow: its argmax has rules of its own for those).
 
     :func:`_facet` picks, of the lower-hull triples, the first (in triple order) of those
     whose triangle holds the COM the deepest (the largest smallest barycentric
     coordinate). So the depths come first, from x and y alone; then the triples from the
     deepest down get the plane and the lower-hull test (every foot on or above the
     plane), and the first that passes is the facet: the others could not be picked."""
+    if not sum(map(abs, x)) + sum(map(abs, y)) + abs(cx) + abs(cy) < 1e100:
+        return None  # (then every depth below is finite)
     found = []  # (−depth, triple number, a, b, nz) of every triple with an area
     for t, (i, j, k) in enumerate(_TRIPLE_LIST):
         x0, y0 = x[i], y[i]
         ax, ay, bx, by = x[j] - x0, y[j] - y0, x[k] - x0, y[k] - y0
         nz = ax * by - ay * bx  # the triangle's doubled area seen from above
-        if not abs(nz) > 1e-12:
-            continue  # no area: never a facet
-        # Barycentric coordinates of the COM in the triangle.
-        rx, ry = cx - x0, cy - y0
-        u = (rx * by - ry * bx) / nz
-        v = (ax * ry - ay * rx) / nz
-        depth = min(u, v, 1.0 - u - v)
-        if not -math.inf < depth:
-            return None  # NaN or −inf
-        found.append((-depth, t, ax, ay, bx, by, nz))
+        if abs(nz) > 1e-12:  # else no area: never a facet
+            # Barycentric coordinates of the COM in the triangle.
+            rx, ry = cx - x0, cy - y0
+            u = (rx * by - ry * bx) / nz
+            v = (ax * ry - ay * rx) / nz
+            w = 1.0 - u - v
+            depth = u if u < v else v  # min(u, v, w)
+            found.append((-(w if w < depth else depth), t, ax, ay, bx, by, nz))
     found.sort()  # the deepest first; of equal depths, the first triple first
     for _, t, ax, ay, bx, by, nz in found:
         i, j, k = _TRIPLE_LIST[t]
