@@ -33,7 +33,7 @@ Every function broadcasts over leading axes: feet ``(..., 6, 3)``, poses ``(...,
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from itertools import combinations
 from typing import NamedTuple
 
@@ -149,7 +149,7 @@ def _facet(d: FloatArray, com_xy: FloatArray) -> tuple[FloatArray, FloatArray, F
 
 
 def _facet_one(
-    x: list[float], y: list[float], z: list[float], cx: float, cy: float
+    x: Sequence[float], y: Sequence[float], z: Sequence[float], cx: float, cy: float
 ) -> tuple[float, float, float] | None:
     """:func:`_facet` for one robot in plain floats: the points d_i = (x_i, y_i, z_i) and
     the COM (cx, cy), with the very same operations on every triple, so the same facet
@@ -387,7 +387,7 @@ def _rest_one(
     """:func:`_rest` for one robot (feet (6, 3), pose (3,)), the scalars as plain floats:
     the same operations in the same order, so the same answer to the bit, without
     numpy's cost on arrays of six."""
-    c, s = (float(v[0]) for v in _yaw_cs(pa))
+    c, s = float(np.cos(pa[2])), float(np.sin(pa[2]))  # _yaw_cs, as floats
     px, py = float(pa[0]), float(pa[1])
     for i in range(REST_ITERATIONS + 1):
         # The feet in the heading frame (tilted by the roll and pitch, not the yaw).
@@ -404,9 +404,8 @@ def _rest_one(
             g = np.broadcast_to(g, (7,))
         gl = g.tolist()
         # d = (x, y, z − g): the feet's heights above the ground under them.
-        x = [p[0] for p in fl]
-        y = [p[1] for p in fl]
-        z = [p[2] - gk for p, gk in zip(fl, gl, strict=False)]
+        x, y, fz = zip(*fl, strict=True)
+        z = [a - b for a, b in zip(fz, gl, strict=False)]
         com_xy = (R @ com)[:2]
         cx, cy = float(com_xy[0]), float(com_xy[1])
         abc = _facet_one(x, y, z, cx, cy)
@@ -434,5 +433,5 @@ def _rest_one(
         shift = np.array([A * com[2], B * com[2]])
         margin = np.asarray(stability_margin(feet_heading[:, :2], support, com_xy + shift))
     else:
-        margin = np.full((), np.nan)
+        margin = np.array(np.nan)
     return Rest(zm, zm - g[6], roll, pitch, support, margin, g[:6], clear, feet_heading)

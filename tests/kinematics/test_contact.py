@@ -136,13 +136,16 @@ def test_bad_input_is_refused() -> None:
 def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
     """_rest's one-robot path (plain floats) gives the batched numpy path's answer
     bit for bit: bumpy and flat ground (ties between coplanar triples), tilted starts,
-    an off-centre COM, and collinear feet (no facet: the general rules)."""
+    an off-centre COM, collinear feet (no facet) and NaN ground (the general rules)."""
     from hexakit.kinematics.contact import _rest
 
     rng = np.random.default_rng(7)
 
     def bumpy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
         return 0.02 * np.sin(3 * x) * np.cos(2 * y)
+
+    def holed(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return np.where(x > np.mean(x), np.nan, 0.0)
 
     line = np.array([[0.1 * k, 0.0, -H] for k in range(6)])
     for n in range(300):
@@ -153,6 +156,8 @@ def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
         roll, pitch = rng.normal(0, 0.05, 2) * (n % 2)
         com = np.array([0.01, -0.02, 0.03]) if n % 4 == 1 else np.zeros(3)
         ground = flat if n % 3 == 0 else bumpy
+        if n % 50 == 25:  # no ground under some feet: NaN heights (the general rules)
+            ground = holed
         args = (ground, np.array(roll), np.array(pitch), com, CONTACT_TOLERANCE_M)
         one = _rest(feet, pose, *args)
         batch = _rest(
