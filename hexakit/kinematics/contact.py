@@ -42,7 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexakit._validate import as_float_array
 from hexakit.errors import InputError
-from hexakit.kinematics.body import rotation_rpy
+from hexakit.kinematics.body import _rotation_rpy_scalar, rotation_rpy
 from hexakit.kinematics.support import stability_margin
 
 FloatArray = NDArray[np.float64]
@@ -391,9 +391,8 @@ def _rest_one(
     px, py = float(pa[0]), float(pa[1])
     for i in range(REST_ITERATIONS + 1):
         # The feet in the heading frame (tilted by the roll and pitch, not the yaw).
-        R = rotation_rpy(roll, pitch, 0.0)
-        f = np.einsum("...ij,...kj->...ki", R, feet)
-        fl = f.tolist()
+        R = _rotation_rpy_scalar(float(roll), float(pitch), 0.0)  # rotation_rpy's
+        fl = np.einsum("...ij,...kj->...ki", R, feet).tolist()
         # One question to the ground: the six feet and, last, the body centre (0, 0).
         wx = [px + c * fx - s * fy for fx, fy, _ in fl]
         wy = [py + s * fx + c * fy for fx, fy, _ in fl]
@@ -414,9 +413,9 @@ def _rest_one(
             abc = (float(fA), float(fB), float(fC))
         A, B, C = abc
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
-        Rn = rotation_rpy(-B, A, 0.0) @ R
-        pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
-        roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
+        r20, r21, r22 = (_rotation_rpy_scalar(-B, A, 0.0) @ R)[2].tolist()
+        pitch = np.arctan2(-r20, np.hypot(r21, r22))
+        roll = np.arctan2(r21, r22)
         if i == REST_ITERATIONS or (abs(A) < REST_LINEAR_RAD and abs(B) < REST_LINEAR_RAD):
             break
     # The last turn, to first order: each point d lowered by its height above the
