@@ -67,7 +67,7 @@ then applied to first order (its error, the turn squared times a leg's reach, is
 1e-8 m)."""
 
 _TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
-_TRIPLE_LIST = _TRIPLES.tolist()
+_TRIPLE_ROWS = [(t, *ijk) for t, ijk in enumerate(_TRIPLES.tolist())]  # (t, i, j, k), plain ints
 _NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])  # the cross product's index cycles
 
 
@@ -163,8 +163,8 @@ def _facet_one(
     plane), and the first that passes is the facet: the others could not be picked."""
     if not sum(map(abs, x)) + sum(map(abs, y)) + abs(cx) + abs(cy) < 1e100:
         return None  # (then every depth below is finite)
-    found = []  # (−depth, triple number, a, b, nz) of every triple with an area
-    for t, (i, j, k) in enumerate(_TRIPLE_LIST):
+    found = []  # (−depth, triple number) of every triple with an area
+    for t, i, j, k in _TRIPLE_ROWS:
         x0, y0 = x[i], y[i]
         ax, ay, bx, by = x[j] - x0, y[j] - y0, x[k] - x0, y[k] - y0
         nz = ax * by - ay * bx  # the triangle's doubled area seen from above
@@ -175,13 +175,15 @@ def _facet_one(
             v = (ax * ry - ay * rx) / nz
             w = 1.0 - u - v
             depth = u if u < v else v  # min(u, v, w)
-            found.append((-(w if w < depth else depth), t, ax, ay, bx, by, nz))
+            found.append((-(w if w < depth else depth), t))
     found.sort()  # the deepest first; of equal depths, the first triple first
-    for _, t, ax, ay, bx, by, nz in found:
-        i, j, k = _TRIPLE_LIST[t]
+    for _, t in found:
+        _, i, j, k = _TRIPLE_ROWS[t]
         # The plane z = A·x + B·y + C through the triple (normal a × b).
         x0, y0, z0 = x[i], y[i], z[i]
-        az, bz = z[j] - z0, z[k] - z0
+        ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
+        bx, by, bz = x[k] - x0, y[k] - y0, z[k] - z0
+        nz = ax * by - ay * bx
         A = -(ay * bz - az * by) / nz
         B = -(az * bx - ax * bz) / nz
         C = z0 - A * x0 - B * y0
