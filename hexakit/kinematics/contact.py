@@ -337,7 +337,8 @@ def _rest(
 ) -> Rest:
     """:func:`rest_on_ground` on checked arrays of one shape (the loop calls this).
 
-    Without ``with_margin`` the margin is NaN (the sim computes it for the whole log)."""
+    Without ``with_margin`` the margin is NaN (the sim computes it for the whole log).
+    One robot (feet (6, 3)) goes to :func:`_rest_one`, the same steps in plain floats."""
     if feet.ndim == 2:
         return _rest_one(feet, pa, ground, roll, pitch, com, tolerance_m, with_margin)
     yaw_cs = _yaw_cs(pa)
