@@ -351,8 +351,8 @@ class GaitGenerator:
         self._twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
         c = self.config
         self._target = _Target(MotionCommand(), np.zeros(3), np.zeros(4), 1.0, 1.0, c.step_height_m)
-        self._pose: tuple[float, ...] = tuple(
-            self._pose_goal(np.zeros(4), np.array(self._feet)).tolist()
+        self._pose: tuple[float, ...] = self._pose_goal(
+            np.zeros(4), np.array(self._feet), [f[2] for f in self._feet]
         )
         self._touchdown: list[list[float]] = self._neutral.tolist()
         self._touchdown_twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -530,28 +530,36 @@ class GaitGenerator:
         self._target = _Target(command, twist * scale, pose, scale, pose_scale, h)
         self._step_clipped = command.step_height is not None and h < command.step_height
 
-    def _pose_goal(self, offsets: FloatArray, footprint: FloatArray) -> FloatArray:
+    def _pose_goal(
+        self, offsets: FloatArray, feet: FloatArray, under: list[float]
+    ) -> tuple[float, ...]:
         """The pose (height, roll, pitch, yaw) to slew to: ``offsets`` over the local ground.
 
-        The local ground is the least-squares plane through ``footprint`` (6, 3): the
-        ground under the six feet, walking frame (the stance feet stand on it; under a
-        swinging foot it changes smoothly, so the plane does not jump at a tripod
-        switch). The body goes to the offsets' height above it at the body centre, and
-        to its roll and pitch (each limited to ``max_level_rad``) plus the offsets'.
+        The local ground is the least-squares plane through the footprint: the feet's xy
+        (``feet`` (6, 3), walking frame) at the ground's height ``under`` them (the stance
+        feet stand on it; under a swinging foot it changes smoothly, so the plane does
+        not jump at a tripod switch). The body goes to the offsets' height above it at
+        the body centre, and to its roll and pitch (each limited to ``max_level_rad``)
+        plus the offsets'.
         """
-        z = footprint[:, 2]
-        if (z == z[0]).all():  # level ground under the feet (flat): no fit
-            return np.asarray(offsets + np.array([z[0] - self._ground_z, 0.0, 0.0, 0.0]))
-        h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
-        if not math.isfinite(h):
-            return offsets
-        lim = self.config.max_level_rad
-        # The walking frame over the plane has (roll, pitch): the plane's are minus those.
-        level_r, level_p = -min(max(roll, -lim), lim), -min(max(pitch, -lim), lim)
-        # Plane height at the centre: c = −h·√(1 + a² + b²), a = tan(pitch), b = −tan(roll).
-        centre = -h * math.sqrt(1.0 + math.tan(pitch) ** 2 + math.tan(roll) ** 2)
-        lift_m = centre - self._ground_z  # 0 on flat ground
-        return np.asarray(offsets + np.array([lift_m, level_r, level_p, 0.0]))
+        z0 = under[0]
+        if all(z == z0 for z in under):  # level ground under the feet (flat): no fit
+            lift_m, level_r, level_p = z0 - self._ground_z, 0.0, 0.0
+        else:
+            footprint = feet.copy()
+            footprint[:, 2] = under
+            h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
+            if not math.isfinite(h):
+                return tuple(offsets.tolist())
+            lim = self.config.max_level_rad
+            # The walking frame over the plane has (roll, pitch): the plane's are minus those.
+            level_r, level_p = -min(max(roll, -lim), lim), -min(max(pitch, -lim), lim)
+            # Plane height at the centre: c = −h·√(1 + a² + b²), a = tan(pitch), b = −tan(roll).
+            centre = -h * math.sqrt(1.0 + math.tan(pitch) ** 2 + math.tan(roll) ** 2)
+            lift_m = centre - self._ground_z  # 0 on flat ground
+        # Plain floats for four numbers: the same sums as adding numpy arrays.
+        level = (lift_m, level_r, level_p, 0.0)
+        return tuple(o + v for o, v in zip(offsets.tolist(), level, strict=True))
 
     def _pose_safe(self, pose: FloatArray) -> bool:
         """True when ``pose`` keeps a stability margin on every stance set of the gait
@@ -617,20 +625,20 @@ class GaitGenerator:
         phase, offsets = self.phase, c.table.offsets
         psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
         in_swing = [p >= duty for p in psi]
-        u_all = np.array(
-            [(p - duty) / (1.0 - duty) if s else 0.0 for p, s in zip(psi, in_swing, strict=True)]
-        )
-        s_all, l_all = cycloid(u_all).tolist(), lift(u_all, 1.0).tolist()
+        # Swing progress u of each leg in its swing (0 for the others), plain floats.
+        u_all = [
+            (p - duty) / (1.0 - duty) if sw else 0.0 for p, sw in zip(psi, in_swing, strict=True)
+        ]
 
         # Lift-off: plan the swing (landing height, apex, foothold) of the legs starting one.
         lifting = [i for i in range(6) if in_swing[i] and not self._swing_phase[i]]
         if lifting:
-            left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in lifting]
+            left = [(1.0 - u_all[i]) * c.swing_time_s for i in lifting]
             self._plan_swings(lifting, ground, foothold_ok, target.step_height, left)
         elif retarget and foothold_ok is not None:
             swinging = [i for i in range(6) if in_swing[i] and not self._stance[i]]
             if swinging:
-                left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in swinging]
+                left = [(1.0 - u_all[i]) * c.swing_time_s for i in swinging]
                 self._shorten_steps(swinging, foothold_ok, left)
 
         # A point of the ground moves in the walking frame opposite the body: it is at
@@ -666,7 +674,8 @@ class GaitGenerator:
                 carried.append(i)
                 continue
             # Swing: cover the cycloid's share of the remaining way to touch-down.
-            u, s_new = float(u_all[i]), s_all[i]
+            u = u_all[i]
+            s_new, lift_u = _cycloid_lift(u)
             s_prev = 0.0 if i in lifting else self._swing_s[i]
             frac = (s_new - s_prev) / (1.0 - s_prev) if s_prev < 1.0 else 1.0
             # The lift-off point is a point of the ground: it moves in the walking frame as
@@ -681,7 +690,7 @@ class GaitGenerator:
                 sx, sy = sx * cap / norm, sy * cap / norm
             # The profile's height, approached at most at the profile's own top speed (a
             # foot held out of reach for a while catches up smoothly, never jumps).
-            dz = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * l_all[i] - z
+            dz = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * lift_u - z
             dz_max = self._vertical_speed(plan) * dt
             feet.append([x + sx, y + sy, z + min(max(dz, -dz_max), dz_max)])
             stance.append(False)
@@ -707,9 +716,7 @@ class GaitGenerator:
         down = np.array(stance)
         self._stance = stance
         prev_pose = self._pose
-        footprint = feet_walk.copy()
-        footprint[:, 2] = under
-        goal = self._pose_goal(target.pose, footprint)
+        goal = self._pose_goal(target.pose, feet_walk, under)
         rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
         pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
         margin = math.nan
@@ -753,7 +760,7 @@ class GaitGenerator:
             feet=body,
             stance=down,
             phase=self.phase,
-            swing_progress=np.where(down, 0.0, u_all),
+            swing_progress=np.array([0.0 if d else u for d, u in zip(stance, u_all, strict=True)]),
             twist=np.array(self._twist),
             pose_offset=pose_arr,
             command_scale=target.scale,
@@ -858,6 +865,15 @@ class GaitGenerator:
 def _check_callable(f: object, name: str, where: str) -> None:
     if f is not None and not callable(f):
         raise GaitError(f"{where}: {name} must be a callable or None, got {f!r}")
+
+
+def _cycloid_lift(u: float) -> tuple[float, float]:
+    """:func:`cycloid` and :func:`lift` (of height 1) of one swing progress u, as floats.
+
+    The same operations in the same order as those two on an array (math.sin and
+    math.cos are numpy's to the bit), without making numpy arrays for one number."""
+    two_pi_u = 2.0 * math.pi * u
+    return u - math.sin(two_pi_u) / (2.0 * math.pi), 0.5 * (1.0 - math.cos(two_pi_u))
 
 
 def _toward(current: float, target: float, max_step: float) -> float:
