@@ -311,6 +311,7 @@ class GaitGenerator:
     def __post_init__(self) -> None:
         self._neutral = neutral_feet(self.geometry)
         self._ground_z = float(self._neutral[0, 2])
+        self._neutral_list: list[list[float]] = self._neutral.tolist()
         hi = np.array([g.femur + g.tibia for g in self.geometry.legs])
         self._reach_margin_m = self.config.reach_margin * hi  # (6,), metres
         self._stroke_times = np.linspace(0, 1.5 * self.config.stance_time_s, 7).tolist()
@@ -615,9 +616,10 @@ class GaitGenerator:
         self._twist = (vx, vy, wz)
         retarget = (vx, vy, wz) != self._touchdown_twist
         if retarget:
-            self._touchdown = ground_motion_inverse(
-                self._neutral, vx, vy, wz, 0.5 * c.stance_time_s
-            ).tolist()
+            # The touch-down points: the neutral feet where the stance flow was half a
+            # stance earlier (ground_motion_inverse, foot by foot in plain floats).
+            back = twist_displacement(vx, vy, wz, 0.5 * c.stance_time_s)
+            self._touchdown = [[*to_world_xy(x, y, back), z] for x, y, z in self._neutral_list]
             self._touchdown_twist = (vx, vy, wz)
 
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
@@ -837,12 +839,15 @@ class GaitGenerator:
                 "GaitGenerator: foothold_ok(xy) must give one True/False per point, "
                 f"got shape {ok.shape} for {len(legs) * m} points"
             )
-        n = len(fractions)
+        ok_list, nb = ok.tolist(), len(backs)
         for j, i in enumerate(legs):
-            row = ok[j * m : (j + 1) * m].reshape(n, len(backs)).all(axis=1)
+            row = ok_list[j * m : (j + 1) * m]  # nb points per fraction, fraction by fraction
             plan = self._plans[i]
             assert plan is not None
-            plan.k = fractions[int(np.argmax(row))] if row.any() else 0.0
+            # The longest step whose every point is a foothold; none: back where it stood.
+            plan.k = next(
+                (k for n, k in enumerate(fractions) if all(row[n * nb : (n + 1) * nb])), 0.0
+            )
 
     def _solve(
         self, feet_walk: FloatArray, pose: FloatArray
