@@ -105,7 +105,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
+from hexakit.planar import to_body, to_world, to_world_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -285,6 +285,7 @@ class _Swing:
     ly: float
     k: float  # fraction of the step kept (1, or less when the foothold is blocked)
     floor: float  # the lowest the foot goes looking for the ground
+    vz_max: float = math.nan  # the profile's top vertical speed (GaitGenerator._vertical_speed)
 
 
 @dataclass
@@ -646,6 +647,14 @@ class GaitGenerator:
         # A point of the ground moves in the walking frame opposite the body: it is at
         # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
         moved = twist_displacement(vx, vy, wz, dt)
+        dx, dy, dth = moved
+        cos_t, sin_t = math.cos(-dth), math.sin(-dth)
+
+        def flow(x: float, y: float) -> tuple[float, float]:
+            """to_body_xy(x, y, moved): the same operations, the cos and sin made once a tick."""
+            bx, by = x - dx, y - dy
+            return (bx * cos_t - by * sin_t, bx * sin_t + by * cos_t)
+
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
         stance: list[bool] = []
@@ -658,7 +667,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = to_body_xy(x, y, moved)
+                x, y = flow(x, y)
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -668,7 +677,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = to_body_xy(x, y, moved)
+                x, y = flow(x, y)
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -683,7 +692,7 @@ class GaitGenerator:
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
+            plan.lx, plan.ly = flow(plan.lx, plan.ly)
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -693,7 +702,7 @@ class GaitGenerator:
             # The profile's height, approached at most at the profile's own top speed (a
             # foot held out of reach for a while catches up smoothly, never jumps).
             dz = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * lift_u - z
-            dz_max = self._vertical_speed(plan) * dt
+            dz_max = plan.vz_max * dt
             feet.append([x + sx, y + sy, z + min(max(dz, -dz_max), dz_max)])
             stance.append(False)
             swing_s.append(s_new)
@@ -794,6 +803,10 @@ class GaitGenerator:
                 plan.z1 = z1
                 plan.apex = h + 0.5 * abs(z1 - plan.z0)
                 plan.floor = z1 - MAX_TOUCHDOWN_DEPTH * h
+        for i in legs:  # the plans are made: their top vertical speed, once a swing
+            plan = self._plans[i]
+            assert plan is not None
+            plan.vz_max = self._vertical_speed(plan)
 
     def _seen_now(self, points: list[list[tuple[float, float]]], t_left: list[float]) -> FloatArray:
         """Where the ground points under walking-frame ``points[j]`` (xy, m) of ``t_left[j]``
