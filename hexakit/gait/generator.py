@@ -127,6 +127,8 @@ FOOTHOLD_SAMPLES = 3
 _STROKE_MEMO_SIZE = 4096  # answers of the stroke check kept (then forgotten at once)
 _SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
 _FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
+_FRACTIONS = np.array((1.0, *STEP_SHORTENING))  # the fractions of a step tried, the whole first
+_BACKS = np.array(_FOOTHOLD_BACKS)
 
 
 @dataclass(frozen=True)
@@ -808,7 +810,9 @@ class GaitGenerator:
             assert plan is not None
             plan.vz_max = self._vertical_speed(plan)
 
-    def _seen_now(self, points: list[list[tuple[float, float]]], t_left: list[float]) -> FloatArray:
+    def _seen_now(
+        self, points: FloatArray | list[list[tuple[float, float]]], t_left: list[float]
+    ) -> FloatArray:
         """Where the ground points under walking-frame ``points[j]`` (xy, m) of ``t_left[j]``
         seconds from now are now, the body going on at the applied twist: what to ask
         ``ground`` and ``foothold_ok`` about a touch-down point. Every leg j at once
@@ -831,7 +835,7 @@ class GaitGenerator:
         # tolerance, where the swing moves slowest): each candidate is checked at the
         # target and at points up to FOOTHOLD_SHORT_M back along the step.
         backs = _FOOTHOLD_BACKS
-        pts = []
+        rows = []  # per leg: lift-off point (lx, ly), step (dx, dy), its direction (ux, uy)
         for i in legs:
             plan = self._plans[i]
             assert plan is not None
@@ -839,12 +843,14 @@ class GaitGenerator:
             dx, dy = tx - plan.lx, ty - plan.ly
             length = math.hypot(dx, dy)
             ux, uy = (dx / length, dy / length) if length > 1e-9 else (0.0, 0.0)
-            steps = [
-                (plan.lx + k * dx - b * ux, plan.ly + k * dy - b * uy)
-                for k in fractions
-                for b in backs
-            ]
-            pts.append(steps)
+            rows.append((plan.lx, plan.ly, dx, dy, ux, uy))
+        # The candidate points lift-off + k·step − b·direction of every leg (axis 0),
+        # fraction k (axis 1) and back b (axis 2), computed as one array each for x and y:
+        # the same operations as point by point, without a list of tuples to convert.
+        lx, ly, dx, dy, ux, uy = np.array(rows).T[:, :, None, None]
+        k, b = _FRACTIONS[:, None], _BACKS[None, :]
+        pts = np.stack((lx + k * dx - b * ux, ly + k * dy - b * uy), axis=-1)
+        pts = pts.reshape(len(legs), -1, 2)  # (legs, fractions × backs, 2)
         ok = np.asarray(foothold_ok(self._seen_now(pts, t_left)), dtype=bool).reshape(-1)
         m = len(fractions) * len(backs)
         if ok.shape != (len(legs) * m,):
