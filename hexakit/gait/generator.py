@@ -325,6 +325,7 @@ class GaitGenerator:
         self._stance_sets = np.array(stance_sets, dtype=bool).reshape(-1, 6)  # (k, 6)
         self._com = np.array(self.config.com_body_m, dtype=np.float64)
         self._stroke_memo: dict[tuple[bytes, bytes, float | None], bool] = {}
+        self._safe_memo: dict[bytes, bool] = {}  # _pose_safe's answers
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
             raise GaitError(
                 "the neutral stance with this step height is outside the legs' reach or "
@@ -567,8 +568,18 @@ class GaitGenerator:
 
     def _pose_safe(self, pose: FloatArray) -> bool:
         """True when ``pose`` keeps a stability margin on every stance set of the gait
-        (the neutral feet, the COM seen from above)."""
-        return bool((self._margin(pose, self._stance_sets, self._neutral) > 0.0).all())
+        (the neutral feet, the COM seen from above).
+
+        A pure function of the pose, so the answers are kept as :meth:`_stroke_ok`'s are
+        (``multi`` asks 350 times about one pose)."""
+        key = np.asarray(pose).tobytes()
+        safe = self._safe_memo.get(key)
+        if safe is None:
+            safe = bool((self._margin(pose, self._stance_sets, self._neutral) > 0.0).all())
+            if len(self._safe_memo) >= _STROKE_MEMO_SIZE:
+                self._safe_memo.clear()
+            self._safe_memo[key] = safe
+        return safe
 
     def _margin(
         self, pose: tuple[float, ...] | FloatArray, down: BoolArray, feet: FloatArray
