@@ -721,22 +721,22 @@ class GaitGenerator:
             swing_s.append(s_new)
             if u > 0.5:
                 probe.append(i)
+        feet_walk = np.array(feet)
         # The ground under every foot (walking frame): for touch-down and for levelling.
         if ground is None:
             under = [flat] * 6
         else:
-            under = self._ground_in_walk(ground, np.array([f[:2] for f in feet]))
+            under = self._ground_in_walk(ground, np.ascontiguousarray(feet_walk[:, :2]))
         for i in probe:
             # Touch-down: a descending foot at or below the ground under it lands there.
             plan = plans[i]
             assert plan is not None
             if feet[i][2] <= under[i] or feet[i][2] <= plan.floor:
-                feet[i][2] = max(under[i], plan.floor)
+                feet_walk[i, 2] = max(under[i], plan.floor)
                 stance[i] = True
                 plans[i] = None
         self._swing_phase = in_swing
 
-        feet_walk = np.array(feet)
         down = np.array(stance)
         self._stance = stance
         prev_pose = self._pose
@@ -752,31 +752,32 @@ class GaitGenerator:
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
         clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
-        if not ok.all() and any(not ok[i] for i in carried):
-            # A foot on the ground would leave its reach (a shortened step's stance runs
-            # past the stroke's end): the body cannot go on, so it stalls for this tick.
-            # Holding that foot in the walking frame while the body moved would slide it
-            # over the ground; with the body still, every foot on the ground stays where
-            # it was (each lift-off point too), and the twist starts again from rest.
-            prev = self._feet
-            for i in carried:
-                feet_walk[i, 0], feet_walk[i, 1] = prev[i][0], prev[i][1]
-            for plan in plans:
-                if plan is not None:
-                    plan.lx, plan.ly = to_world_xy(plan.lx, plan.ly, moved)
-            self._twist = (0.0, 0.0, 0.0)
-            body, joints, ok = self._solve(feet_walk, pose_arr)
-            clipped = True
-        if not ok.all():
-            # A transient would take a foot out of reach: hold it where it was on the
-            # previous tick (which was reachable). Holding never jumps.
-            held = ~ok
-            feet_walk[held] = np.array(self._feet)[held]
-            body, joints, ok = self._solve(feet_walk, pose_arr)
-            if not ok.all():  # the pose offset moved too: hold it as well
-                pose_arr = np.array(prev_pose)
+        if not ok.all():  # some foot out of reach (rare): a stall, or a foot held
+            if any(not ok[i] for i in carried):
+                # A foot on the ground would leave its reach (a shortened step's stance runs
+                # past the stroke's end): the body cannot go on, so it stalls for this tick.
+                # Holding that foot in the walking frame while the body moved would slide it
+                # over the ground; with the body still, every foot on the ground stays where
+                # it was (each lift-off point too), and the twist starts again from rest.
+                prev = self._feet
+                for i in carried:
+                    feet_walk[i, 0], feet_walk[i, 1] = prev[i][0], prev[i][1]
+                for plan in plans:
+                    if plan is not None:
+                        plan.lx, plan.ly = to_world_xy(plan.lx, plan.ly, moved)
+                self._twist = (0.0, 0.0, 0.0)
                 body, joints, ok = self._solve(feet_walk, pose_arr)
-            clipped = True
+                clipped = True
+            if not ok.all():
+                # A transient would take a foot out of reach: hold it where it was on the
+                # previous tick (which was reachable). Holding never jumps.
+                held = ~ok
+                feet_walk[held] = np.array(self._feet)[held]
+                body, joints, ok = self._solve(feet_walk, pose_arr)
+                if not ok.all():  # the pose offset moved too: hold it as well
+                    pose_arr = np.array(prev_pose)
+                    body, joints, ok = self._solve(feet_walk, pose_arr)
+                clipped = True
         self._feet = feet_walk.tolist()
         self._swing_s = swing_s
         self._pose = tuple(pose_arr.tolist())
