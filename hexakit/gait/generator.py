@@ -371,12 +371,13 @@ class GaitGenerator:
     def _ground_in_walk(self, ground: Ground, xy: FloatArray) -> list[float]:
         """The ground's height under walking-frame points ``(k, 2)``, in the walking frame."""
         z = np.asarray(ground(xy), dtype=np.float64).reshape(-1)
-        if z.shape != (len(xy),) or not np.isfinite(z).all():
+        heights: list[float] = z.tolist()  # a handful of points: plain floats are faster
+        if z.shape != (len(xy),) or not all(map(math.isfinite, heights)):
             raise GaitError(
                 f"GaitGenerator: ground(xy) must give one finite height (m) per point, got {z!r}"
             )
-        out: list[float] = (z - self.geometry.standing_height).tolist()
-        return out
+        standing = self.geometry.standing_height
+        return [zi - standing for zi in heights]
 
     @property
     def feet_walking_frame(self) -> FloatArray:
