@@ -105,7 +105,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
+from hexakit.planar import to_body, to_world, to_world_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -127,6 +127,8 @@ FOOTHOLD_SAMPLES = 3
 _STROKE_MEMO_SIZE = 4096  # answers of the stroke check kept (then forgotten at once)
 _SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
 _FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
+_FRACTIONS = np.array((1.0, *STEP_SHORTENING))  # the fractions of a step tried, the whole first
+_BACKS = np.array(_FOOTHOLD_BACKS)
 
 
 @dataclass(frozen=True)
@@ -285,6 +287,7 @@ class _Swing:
     ly: float
     k: float  # fraction of the step kept (1, or less when the foothold is blocked)
     floor: float  # the lowest the foot goes looking for the ground
+    vz_max: float = math.nan  # the profile's top vertical speed (GaitGenerator._vertical_speed)
 
 
 @dataclass
@@ -311,6 +314,7 @@ class GaitGenerator:
     def __post_init__(self) -> None:
         self._neutral = neutral_feet(self.geometry)
         self._ground_z = float(self._neutral[0, 2])
+        self._neutral_list: list[list[float]] = self._neutral.tolist()
         hi = np.array([g.femur + g.tibia for g in self.geometry.legs])
         self._reach_margin_m = self.config.reach_margin * hi  # (6,), metres
         self._stroke_times = np.linspace(0, 1.5 * self.config.stance_time_s, 7).tolist()
@@ -321,6 +325,7 @@ class GaitGenerator:
         self._stance_sets = np.array(stance_sets, dtype=bool).reshape(-1, 6)  # (k, 6)
         self._com = np.array(self.config.com_body_m, dtype=np.float64)
         self._stroke_memo: dict[tuple[bytes, bytes, float | None], bool] = {}
+        self._safe_memo: dict[bytes, bool] = {}  # _pose_safe's answers
         if not self._feasible(self._neutral_stroke(np.zeros(3), np.zeros(4))).all():
             raise GaitError(
                 "the neutral stance with this step height is outside the legs' reach or "
@@ -351,8 +356,8 @@ class GaitGenerator:
         self._twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
         c = self.config
         self._target = _Target(MotionCommand(), np.zeros(3), np.zeros(4), 1.0, 1.0, c.step_height_m)
-        self._pose: tuple[float, ...] = tuple(
-            self._pose_goal(np.zeros(4), np.array(self._feet)).tolist()
+        self._pose: tuple[float, ...] = self._pose_goal(
+            np.zeros(4), np.array(self._feet), [f[2] for f in self._feet]
         )
         self._touchdown: list[list[float]] = self._neutral.tolist()
         self._touchdown_twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -366,12 +371,13 @@ class GaitGenerator:
     def _ground_in_walk(self, ground: Ground, xy: FloatArray) -> list[float]:
         """The ground's height under walking-frame points ``(k, 2)``, in the walking frame."""
         z = np.asarray(ground(xy), dtype=np.float64).reshape(-1)
-        if z.shape != (len(xy),) or not np.isfinite(z).all():
+        heights: list[float] = z.tolist()  # a handful of points: plain floats are faster
+        if z.shape != (len(xy),) or not all(map(math.isfinite, heights)):
             raise GaitError(
                 f"GaitGenerator: ground(xy) must give one finite height (m) per point, got {z!r}"
             )
-        out: list[float] = (z - self.geometry.standing_height).tolist()
-        return out
+        standing = self.geometry.standing_height
+        return [zi - standing for zi in heights]
 
     @property
     def feet_walking_frame(self) -> FloatArray:
@@ -530,33 +536,51 @@ class GaitGenerator:
         self._target = _Target(command, twist * scale, pose, scale, pose_scale, h)
         self._step_clipped = command.step_height is not None and h < command.step_height
 
-    def _pose_goal(self, offsets: FloatArray, footprint: FloatArray) -> FloatArray:
+    def _pose_goal(
+        self, offsets: FloatArray, feet: FloatArray, under: list[float]
+    ) -> tuple[float, ...]:
         """The pose (height, roll, pitch, yaw) to slew to: ``offsets`` over the local ground.
 
-        The local ground is the least-squares plane through ``footprint`` (6, 3): the
-        ground under the six feet, walking frame (the stance feet stand on it; under a
-        swinging foot it changes smoothly, so the plane does not jump at a tripod
-        switch). The body goes to the offsets' height above it at the body centre, and
-        to its roll and pitch (each limited to ``max_level_rad``) plus the offsets'.
+        The local ground is the least-squares plane through the footprint: the feet's xy
+        (``feet`` (6, 3), walking frame) at the ground's height ``under`` them (the stance
+        feet stand on it; under a swinging foot it changes smoothly, so the plane does
+        not jump at a tripod switch). The body goes to the offsets' height above it at
+        the body centre, and to its roll and pitch (each limited to ``max_level_rad``)
+        plus the offsets'.
         """
-        z = footprint[:, 2]
-        if (z == z[0]).all():  # level ground under the feet (flat): no fit
-            return np.asarray(offsets + np.array([z[0] - self._ground_z, 0.0, 0.0, 0.0]))
-        h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
-        if not math.isfinite(h):
-            return offsets
-        lim = self.config.max_level_rad
-        # The walking frame over the plane has (roll, pitch): the plane's are minus those.
-        level_r, level_p = -min(max(roll, -lim), lim), -min(max(pitch, -lim), lim)
-        # Plane height at the centre: c = −h·√(1 + a² + b²), a = tan(pitch), b = −tan(roll).
-        centre = -h * math.sqrt(1.0 + math.tan(pitch) ** 2 + math.tan(roll) ** 2)
-        lift_m = centre - self._ground_z  # 0 on flat ground
-        return np.asarray(offsets + np.array([lift_m, level_r, level_p, 0.0]))
+        z0 = under[0]
+        if all(z == z0 for z in under):  # level ground under the feet (flat): no fit
+            lift_m, level_r, level_p = z0 - self._ground_z, 0.0, 0.0
+        else:
+            footprint = feet.copy()
+            footprint[:, 2] = under
+            h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
+            if not math.isfinite(h):
+                return tuple(offsets.tolist())
+            lim = self.config.max_level_rad
+            # The walking frame over the plane has (roll, pitch): the plane's are minus those.
+            level_r, level_p = -min(max(roll, -lim), lim), -min(max(pitch, -lim), lim)
+            # Plane height at the centre: c = −h·√(1 + a² + b²), a = tan(pitch), b = −tan(roll).
+            centre = -h * math.sqrt(1.0 + math.tan(pitch) ** 2 + math.tan(roll) ** 2)
+            lift_m = centre - self._ground_z  # 0 on flat ground
+        # Plain floats for four numbers: the same sums as adding numpy arrays.
+        level = (lift_m, level_r, level_p, 0.0)
+        return tuple(o + v for o, v in zip(offsets.tolist(), level, strict=True))
 
     def _pose_safe(self, pose: FloatArray) -> bool:
         """True when ``pose`` keeps a stability margin on every stance set of the gait
-        (the neutral feet, the COM seen from above)."""
-        return bool((self._margin(pose, self._stance_sets, self._neutral) > 0.0).all())
+        (the neutral feet, the COM seen from above).
+
+        A pure function of the pose, so the answers are kept as :meth:`_stroke_ok`'s are
+        (``multi`` asks 350 times about one pose)."""
+        key = np.asarray(pose).tobytes()
+        safe = self._safe_memo.get(key)
+        if safe is None:
+            safe = bool((self._margin(pose, self._stance_sets, self._neutral) > 0.0).all())
+            if len(self._safe_memo) >= _STROKE_MEMO_SIZE:
+                self._safe_memo.clear()
+            self._safe_memo[key] = safe
+        return safe
 
     def _margin(
         self, pose: tuple[float, ...] | FloatArray, down: BoolArray, feet: FloatArray
@@ -607,9 +631,10 @@ class GaitGenerator:
         self._twist = (vx, vy, wz)
         retarget = (vx, vy, wz) != self._touchdown_twist
         if retarget:
-            self._touchdown = ground_motion_inverse(
-                self._neutral, vx, vy, wz, 0.5 * c.stance_time_s
-            ).tolist()
+            # The touch-down points: the neutral feet where the stance flow was half a
+            # stance earlier (ground_motion_inverse, foot by foot in plain floats).
+            back = twist_displacement(vx, vy, wz, 0.5 * c.stance_time_s)
+            self._touchdown = [[*to_world_xy(x, y, back), z] for x, y, z in self._neutral_list]
             self._touchdown_twist = (vx, vy, wz)
 
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
@@ -617,25 +642,33 @@ class GaitGenerator:
         phase, offsets = self.phase, c.table.offsets
         psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
         in_swing = [p >= duty for p in psi]
-        u_all = np.array(
-            [(p - duty) / (1.0 - duty) if s else 0.0 for p, s in zip(psi, in_swing, strict=True)]
-        )
-        s_all, l_all = cycloid(u_all).tolist(), lift(u_all, 1.0).tolist()
+        # Swing progress u of each leg in its swing (0 for the others), plain floats.
+        u_all = [
+            (p - duty) / (1.0 - duty) if sw else 0.0 for p, sw in zip(psi, in_swing, strict=True)
+        ]
 
         # Lift-off: plan the swing (landing height, apex, foothold) of the legs starting one.
         lifting = [i for i in range(6) if in_swing[i] and not self._swing_phase[i]]
         if lifting:
-            left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in lifting]
+            left = [(1.0 - u_all[i]) * c.swing_time_s for i in lifting]
             self._plan_swings(lifting, ground, foothold_ok, target.step_height, left)
         elif retarget and foothold_ok is not None:
             swinging = [i for i in range(6) if in_swing[i] and not self._stance[i]]
             if swinging:
-                left = [(1.0 - float(u_all[i])) * c.swing_time_s for i in swinging]
+                left = [(1.0 - u_all[i]) * c.swing_time_s for i in swinging]
                 self._shorten_steps(swinging, foothold_ok, left)
 
         # A point of the ground moves in the walking frame opposite the body: it is at
         # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
         moved = twist_displacement(vx, vy, wz, dt)
+        dx, dy, dth = moved
+        cos_t, sin_t = math.cos(-dth), math.sin(-dth)
+
+        def flow(x: float, y: float) -> tuple[float, float]:
+            """to_body_xy(x, y, moved): the same operations, the cos and sin made once a tick."""
+            bx, by = x - dx, y - dy
+            return (bx * cos_t - by * sin_t, bx * sin_t + by * cos_t)
+
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
         stance: list[bool] = []
@@ -648,7 +681,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = to_body_xy(x, y, moved)
+                x, y = flow(x, y)
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -658,7 +691,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = to_body_xy(x, y, moved)
+                x, y = flow(x, y)
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -666,13 +699,14 @@ class GaitGenerator:
                 carried.append(i)
                 continue
             # Swing: cover the cycloid's share of the remaining way to touch-down.
-            u, s_new = float(u_all[i]), s_all[i]
+            u = u_all[i]
+            s_new, lift_u = _cycloid_lift(u)
             s_prev = 0.0 if i in lifting else self._swing_s[i]
             frac = (s_new - s_prev) / (1.0 - s_prev) if s_prev < 1.0 else 1.0
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
+            plan.lx, plan.ly = flow(plan.lx, plan.ly)
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -681,35 +715,33 @@ class GaitGenerator:
                 sx, sy = sx * cap / norm, sy * cap / norm
             # The profile's height, approached at most at the profile's own top speed (a
             # foot held out of reach for a while catches up smoothly, never jumps).
-            dz = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * l_all[i] - z
-            dz_max = self._vertical_speed(plan) * dt
+            dz = plan.z0 + (plan.z1 - plan.z0) * s_new + plan.apex * lift_u - z
+            dz_max = plan.vz_max * dt
             feet.append([x + sx, y + sy, z + min(max(dz, -dz_max), dz_max)])
             stance.append(False)
             swing_s.append(s_new)
             if u > 0.5:
                 probe.append(i)
+        feet_walk = np.array(feet)
         # The ground under every foot (walking frame): for touch-down and for levelling.
         if ground is None:
             under = [flat] * 6
         else:
-            under = self._ground_in_walk(ground, np.array([f[:2] for f in feet]))
+            under = self._ground_in_walk(ground, np.ascontiguousarray(feet_walk[:, :2]))
         for i in probe:
             # Touch-down: a descending foot at or below the ground under it lands there.
             plan = plans[i]
             assert plan is not None
             if feet[i][2] <= under[i] or feet[i][2] <= plan.floor:
-                feet[i][2] = max(under[i], plan.floor)
+                feet_walk[i, 2] = max(under[i], plan.floor)
                 stance[i] = True
                 plans[i] = None
         self._swing_phase = in_swing
 
-        feet_walk = np.array(feet)
         down = np.array(stance)
         self._stance = stance
         prev_pose = self._pose
-        footprint = feet_walk.copy()
-        footprint[:, 2] = under
-        goal = self._pose_goal(target.pose, footprint)
+        goal = self._pose_goal(target.pose, feet_walk, under)
         rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
         pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
         margin = math.nan
@@ -721,31 +753,32 @@ class GaitGenerator:
         pose_arr = np.array(pose)
         body, joints, ok = self._solve(feet_walk, pose_arr)
         clipped = target.scale < 1.0 or target.pose_scale < 1.0 or self._step_clipped
-        if not ok.all() and any(not ok[i] for i in carried):
-            # A foot on the ground would leave its reach (a shortened step's stance runs
-            # past the stroke's end): the body cannot go on, so it stalls for this tick.
-            # Holding that foot in the walking frame while the body moved would slide it
-            # over the ground; with the body still, every foot on the ground stays where
-            # it was (each lift-off point too), and the twist starts again from rest.
-            prev = self._feet
-            for i in carried:
-                feet_walk[i, 0], feet_walk[i, 1] = prev[i][0], prev[i][1]
-            for plan in plans:
-                if plan is not None:
-                    plan.lx, plan.ly = to_world_xy(plan.lx, plan.ly, moved)
-            self._twist = (0.0, 0.0, 0.0)
-            body, joints, ok = self._solve(feet_walk, pose_arr)
-            clipped = True
-        if not ok.all():
-            # A transient would take a foot out of reach: hold it where it was on the
-            # previous tick (which was reachable). Holding never jumps.
-            held = ~ok
-            feet_walk[held] = np.array(self._feet)[held]
-            body, joints, ok = self._solve(feet_walk, pose_arr)
-            if not ok.all():  # the pose offset moved too: hold it as well
-                pose_arr = np.array(prev_pose)
+        if not ok.all():  # some foot out of reach (rare): a stall, or a foot held
+            if any(not ok[i] for i in carried):
+                # A foot on the ground would leave its reach (a shortened step's stance runs
+                # past the stroke's end): the body cannot go on, so it stalls for this tick.
+                # Holding that foot in the walking frame while the body moved would slide it
+                # over the ground; with the body still, every foot on the ground stays where
+                # it was (each lift-off point too), and the twist starts again from rest.
+                prev = self._feet
+                for i in carried:
+                    feet_walk[i, 0], feet_walk[i, 1] = prev[i][0], prev[i][1]
+                for plan in plans:
+                    if plan is not None:
+                        plan.lx, plan.ly = to_world_xy(plan.lx, plan.ly, moved)
+                self._twist = (0.0, 0.0, 0.0)
                 body, joints, ok = self._solve(feet_walk, pose_arr)
-            clipped = True
+                clipped = True
+            if not ok.all():
+                # A transient would take a foot out of reach: hold it where it was on the
+                # previous tick (which was reachable). Holding never jumps.
+                held = ~ok
+                feet_walk[held] = np.array(self._feet)[held]
+                body, joints, ok = self._solve(feet_walk, pose_arr)
+                if not ok.all():  # the pose offset moved too: hold it as well
+                    pose_arr = np.array(prev_pose)
+                    body, joints, ok = self._solve(feet_walk, pose_arr)
+                clipped = True
         self._feet = feet_walk.tolist()
         self._swing_s = swing_s
         self._pose = tuple(pose_arr.tolist())
@@ -753,7 +786,7 @@ class GaitGenerator:
             feet=body,
             stance=down,
             phase=self.phase,
-            swing_progress=np.where(down, 0.0, u_all),
+            swing_progress=np.array([0.0 if d else u for d, u in zip(stance, u_all, strict=True)]),
             twist=np.array(self._twist),
             pose_offset=pose_arr,
             command_scale=target.scale,
@@ -785,8 +818,14 @@ class GaitGenerator:
                 plan.z1 = z1
                 plan.apex = h + 0.5 * abs(z1 - plan.z0)
                 plan.floor = z1 - MAX_TOUCHDOWN_DEPTH * h
+        for i in legs:  # the plans are made: their top vertical speed, once a swing
+            plan = self._plans[i]
+            assert plan is not None
+            plan.vz_max = self._vertical_speed(plan)
 
-    def _seen_now(self, points: list[list[tuple[float, float]]], t_left: list[float]) -> FloatArray:
+    def _seen_now(
+        self, points: FloatArray | list[list[tuple[float, float]]], t_left: list[float]
+    ) -> FloatArray:
         """Where the ground points under walking-frame ``points[j]`` (xy, m) of ``t_left[j]``
         seconds from now are now, the body going on at the applied twist: what to ask
         ``ground`` and ``foothold_ok`` about a touch-down point. Every leg j at once
@@ -809,7 +848,7 @@ class GaitGenerator:
         # tolerance, where the swing moves slowest): each candidate is checked at the
         # target and at points up to FOOTHOLD_SHORT_M back along the step.
         backs = _FOOTHOLD_BACKS
-        pts = []
+        rows = []  # per leg: lift-off point (lx, ly), step (dx, dy), its direction (ux, uy)
         for i in legs:
             plan = self._plans[i]
             assert plan is not None
@@ -817,12 +856,14 @@ class GaitGenerator:
             dx, dy = tx - plan.lx, ty - plan.ly
             length = math.hypot(dx, dy)
             ux, uy = (dx / length, dy / length) if length > 1e-9 else (0.0, 0.0)
-            steps = [
-                (plan.lx + k * dx - b * ux, plan.ly + k * dy - b * uy)
-                for k in fractions
-                for b in backs
-            ]
-            pts.append(steps)
+            rows.append((plan.lx, plan.ly, dx, dy, ux, uy))
+        # The candidate points lift-off + k·step − b·direction of every leg (axis 0),
+        # fraction k (axis 1) and back b (axis 2), computed as one array each for x and y:
+        # the same operations as point by point, without a list of tuples to convert.
+        lx, ly, dx, dy, ux, uy = np.array(rows).T[:, :, None, None]
+        k, b = _FRACTIONS[:, None], _BACKS[None, :]
+        pts = np.stack((lx + k * dx - b * ux, ly + k * dy - b * uy), axis=-1)
+        pts = pts.reshape(len(legs), -1, 2)  # (legs, fractions × backs, 2)
         ok = np.asarray(foothold_ok(self._seen_now(pts, t_left)), dtype=bool).reshape(-1)
         m = len(fractions) * len(backs)
         if ok.shape != (len(legs) * m,):
@@ -830,12 +871,15 @@ class GaitGenerator:
                 "GaitGenerator: foothold_ok(xy) must give one True/False per point, "
                 f"got shape {ok.shape} for {len(legs) * m} points"
             )
-        n = len(fractions)
+        ok_list, nb = ok.tolist(), len(backs)
         for j, i in enumerate(legs):
-            row = ok[j * m : (j + 1) * m].reshape(n, len(backs)).all(axis=1)
+            row = ok_list[j * m : (j + 1) * m]  # nb points per fraction, fraction by fraction
             plan = self._plans[i]
             assert plan is not None
-            plan.k = fractions[int(np.argmax(row))] if row.any() else 0.0
+            # The longest step whose every point is a foothold; none: back where it stood.
+            plan.k = next(
+                (k for n, k in enumerate(fractions) if all(row[n * nb : (n + 1) * nb])), 0.0
+            )
 
     def _solve(
         self, feet_walk: FloatArray, pose: FloatArray
@@ -858,6 +902,15 @@ class GaitGenerator:
 def _check_callable(f: object, name: str, where: str) -> None:
     if f is not None and not callable(f):
         raise GaitError(f"{where}: {name} must be a callable or None, got {f!r}")
+
+
+def _cycloid_lift(u: float) -> tuple[float, float]:
+    """:func:`cycloid` and :func:`lift` (of height 1) of one swing progress u, as floats.
+
+    The same operations in the same order as those two on an array (math.sin and
+    math.cos are numpy's to the bit), without making numpy arrays for one number."""
+    two_pi_u = 2.0 * math.pi * u
+    return u - math.sin(two_pi_u) / (2.0 * math.pi), 0.5 * (1.0 - math.cos(two_pi_u))
 
 
 def _toward(current: float, target: float, max_step: float) -> float:
