@@ -58,6 +58,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexakit.errors import InputError
+from hexakit.gait.command import MAX_STEP_HEIGHT_M
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.limits import POSTURE_LIMITS
 
@@ -175,6 +176,11 @@ def check_heights(p: object, owner: str) -> None:
     if not values["max_slope_deg"] < 60.0:
         raise InputError(
             f"{owner}.max_slope_deg must be below 60 (deg), got {values['max_slope_deg']}"
+        )
+    if values["max_step_m"] > MAX_STEP_HEIGHT_M:
+        raise InputError(
+            f"{owner}.max_step_m must be at most {MAX_STEP_HEIGHT_M} m (the highest swing a "
+            f"MotionCommand may ask for), got {values['max_step_m']}"
         )
     if values["crouched_top_m"] > values["robot_top_m"]:
         raise InputError(
