@@ -762,8 +762,10 @@ def run_batch(
     scenarios : sequence of Scenario, built-in names or file paths
     controller : Controller, name or None, or a list or tuple of those (one per scenario)
         None: each scenario's own ``[controller]`` table (the IWA when it names none).
-        A name: that registered controller with its default parameters. An instance:
-        a copy of it for each run (the instance itself is not stepped).
+        A name: that registered controller, with the scenario's ``[controller]``
+        parameters when its table names the same controller and the defaults otherwise
+        (as ``hexakit run --controller NAME`` does). An instance: a copy of it for each
+        run (the instance itself is not stepped).
     config : SimConfig, optional
         The rates, step cap and seed of every run (default :class:`SimConfig`).
     geometry, gains : optional
@@ -779,8 +781,12 @@ def run_batch(
     Raises
     ------
     InputError
-        ``controller`` is a sequence of another length than ``scenarios``, or a name
-        no controller is registered under.
+        ``scenarios`` is not a list or tuple (one name alone is refused: it would be
+        read letter by letter); ``controller`` is a sequence of another length than
+        ``scenarios``, a name no controller is registered under, or not a controller;
+        ``config`` is not a :class:`SimConfig`.
+    ScenarioError
+        A scenario name or file that does not load.
 
     Examples
     --------
@@ -790,6 +796,13 @@ def run_batch(
     """
     import copy
 
+    if not isinstance(scenarios, list | tuple):
+        raise InputError(
+            "run_batch: scenarios must be a list or tuple of scenarios, built-in names or "
+            f"file paths, got {type(scenarios).__name__} (one scene: [scene])"
+        )
+    if config is not None and not isinstance(config, SimConfig):
+        raise InputError(f"run_batch: config must be a SimConfig, got {type(config).__name__}")
     scenes = [sc if isinstance(sc, Scenario) else load(sc) for sc in scenarios]
     if isinstance(controller, list | tuple):
         choices: list[ControllerChoice] = list(controller)
@@ -805,13 +818,17 @@ def run_batch(
     pid_gains = gains if gains is not None else PIDGains()
     sims = []
     for sc, choice in zip(scenes, choices, strict=True):
-        brain = (
-            controller_for(sc)
-            if choice is None
-            else controller_for(sc, choice)
-            if isinstance(choice, str)
-            else copy.deepcopy(choice)
-        )
+        if choice is None:
+            brain = controller_for(sc)
+        elif isinstance(choice, str):
+            brain = controller_for(sc, choice, source="run_batch")
+        elif all(callable(getattr(choice, m, None)) for m in ("decide", "reset")):
+            brain = copy.deepcopy(choice)
+        else:
+            raise InputError(
+                "run_batch: a controller is a Controller (with decide and reset), a "
+                f"registered name or None, got {type(choice).__name__}"
+            )
         sims.append(Simulation(sc, brain, cfg, robot, pid_gains))
     n = cfg.servo_substeps
     running = [s for s in sims if not s.done]

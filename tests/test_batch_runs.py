@@ -8,7 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hexakit.errors import InputError
+from hexakit.errors import InputError, ScenarioError
 from hexakit.iwa.registry import make_controller
 from hexakit.sim import SimConfig, SimLog, Simulation, load, run_batch
 
@@ -62,6 +62,14 @@ def test_a_batch_copies_a_controller_instance() -> None:
 def test_batch_input_errors() -> None:
     with pytest.raises(InputError, match="one controller per scenario, got 1 controllers for 2"):
         run_batch(["front-right", "front-left"], ["iwa"])
-    with pytest.raises(InputError, match="no-such"):
+    with pytest.raises(InputError, match="run_batch: unknown controller 'no-such'"):
         run_batch(["front-right"], "no-such")
+    with pytest.raises(InputError, match=r"a controller is a Controller .* got int"):
+        run_batch(["front-right"], 3)  # type: ignore[arg-type]
+    with pytest.raises(InputError, match=r"scenarios must be a list or tuple .* got str"):
+        run_batch("front-right")  # type: ignore[arg-type]
+    with pytest.raises(InputError, match="config must be a SimConfig, got dict"):
+        run_batch(["front-right"], config={"max_steps": 5})  # type: ignore[arg-type]
+    with pytest.raises(ScenarioError, match="no-such-scene"):
+        run_batch(["no-such-scene"])
     assert run_batch([]) == []

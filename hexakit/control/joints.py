@@ -539,6 +539,12 @@ def advance_together(
         raise InputError(f"advance_together: n must be a positive whole number, got {n!r}")
     if not banks:
         return []
+    if not all(isinstance(b, JointBank) for b in banks):
+        raise InputError("advance_together: every bank must be a JointBank")
+    if len({id(b) for b in banks}) < len(banks):
+        raise InputError(
+            "advance_together: each bank at most once (one tick of a bank is one advance)"
+        )
     first = banks[0]
     shareable = first._type_gains is not None and all(
         b.shape == first.shape

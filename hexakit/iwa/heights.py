@@ -161,6 +161,13 @@ class HeightParams:
         return tuple(f.name for f in dataclasses.fields(cls))
 
 
+MAX_CROUCH_M = 0.02
+"""The deepest crouch B5 may be set to (m): 2 cm down the PhantomX walks at a third of
+its speed, 2.1 cm down (0.089 m) not at all (``benchmarks/gait_limits.py``)."""
+MAX_RAISE_M = 0.03
+"""The highest raise B5 may be set to (m): +3 cm walks ``low-bar`` as +1 cm does."""
+
+
 def check_heights(p: object, owner: str) -> None:
     """Raise :class:`~hexakit.errors.InputError` unless ``p``'s :class:`HeightParams`
     settings (attributes of those names) are allowed; ``owner`` names them in the message
@@ -182,6 +189,15 @@ def check_heights(p: object, owner: str) -> None:
             f"{owner}.max_step_m must be at most {MAX_STEP_HEIGHT_M} m (the highest swing a "
             f"MotionCommand may ask for), got {values['max_step_m']}"
         )
+    for name, top, why in (
+        ("max_crouch_m", MAX_CROUCH_M, "a deeper crouch does not walk"),
+        ("step_raise_m", MAX_RAISE_M, "the highest raise measured walking"),
+    ):
+        if values[name] > top:
+            raise InputError(
+                f"{owner}.{name} must be at most {top} m ({why}; "
+                f"benchmarks/gait_limits.py), got {values[name]}"
+            )
     if values["crouched_top_m"] > values["robot_top_m"]:
         raise InputError(
             f"{owner}.crouched_top_m must be at most robot_top_m = {values['robot_top_m']} m "

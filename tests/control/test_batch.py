@@ -143,6 +143,10 @@ def test_advance_together_checks_and_falls_back() -> None:
     want = JointBank(PIDGains(kp=(4.0, 5.0, 6.0))).advance(np.full((6, 3), 0.2), 10)
     np.testing.assert_array_equal(got[1].theta, want.theta)
     assert advance_together([], [], 10) == []
+    with pytest.raises(InputError, match="each bank at most once"):
+        advance_together([a, a], [np.zeros((6, 3))] * 2, 10)
+    with pytest.raises(InputError, match="every bank must be a JointBank"):
+        advance_together([1], [np.zeros((6, 3))], 10)  # type: ignore[list-item]
     with pytest.raises(InputError, match="one target and one external torque per bank"):
         advance_together([a, b], [np.zeros((6, 3))], 10)
     with pytest.raises(InputError, match="n must be a positive whole number"):
