@@ -280,7 +280,11 @@ def test_b5s_settings_are_set_from_the_controller_table_and_param() -> None:
         ("max_crouch_m", -0.01, r"max_crouch_m must be a number >= 0, got -0.01"),
         ("max_slope_deg", 70.0, r"max_slope_deg must be below 60 \(deg\), got 70.0"),
         ("max_step_m", 0.5, r"max_step_m must be at most 0.1 m \(the highest swing"),
-        ("max_crouch_m", 1.0, r"max_crouch_m must be at most 0.02 m \(below that"),
+        (
+            "max_crouch_m",
+            1.0,
+            r"max_crouch_m must be at most 0.02 m \(a deeper crouch does not walk",
+        ),
         ("step_raise_m", 1e9, r"step_raise_m must be at most 0.03 m"),
         ("crouched_top_m", 0.2, r"crouched_top_m must be at most robot_top_m = 0.166 m"),
         ("hold_past_m", "far", r"hold_past_m must be a finite number"),
