@@ -198,7 +198,8 @@ print("table:", table_log.metrics()["collisions"], "collisions, postures", postu
 # (`hexakit run low-overhang`) as it goes round a wall.
 
 # %%
-with_sides = ProximitySensors(paper_layout(robot) + side_extras(robot, beam_width=0.0, rays=1))
+paper = paper_layout(robot)
+with_sides = ProximitySensors(paper + side_extras(paper))
 seen = dict(zip(with_sides.names, with_sides.distances(world), strict=True))
 print(", ".join(f"{n} {seen[n]:.2f} m" for n in ("L2", "L2_foot", "L2_crouch")))
 

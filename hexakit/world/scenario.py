@@ -252,13 +252,7 @@ class SensorOptions:
         sides: tuple[SensorMount, ...] = ()
         if self.extra_sides:
             sides = side_extras(
-                geometry,
-                range_m=self.range_m,
-                beam_width=self.beam_width,
-                rays=self.rays,
-                noise_std_m=self.noise_std_m,
-                foot_height=self.side_foot_m,
-                crouch_height=self.side_crouch_m,
+                paper, foot_height=self.side_foot_m, crouch_height=self.side_crouch_m
             )
         return paper + front + sides
 

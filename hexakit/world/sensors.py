@@ -87,6 +87,7 @@ relative to the body (a ramp seen at 45°, ±2 cm bumps, a rolled body: 2° drop
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -311,33 +312,39 @@ def front_extras(
 
 
 def side_extras(
-    geometry: HexapodGeometry,
+    layout: tuple[SensorMount, ...],
     *,
-    range_m: float = 1.0,
-    beam_width: float = math.radians(45.0),
-    rays: int = 5,
-    noise_std_m: float = 0.0,
     foot_height: float = FRONT_FOOT_M,
     crouch_height: float = FRONT_CROUCH_M,
 ) -> tuple[SensorMount, ...]:
-    """Two level beams on each side sensor's mount and cone (the module's second table):
-    ``X_foot`` at ``foot_height`` and ``X_crouch`` at ``crouch_height`` for X in R1, R2,
-    R3, L1, L2, L3, in that order, each looking where ``X`` looks, as far.
+    """Two level beams on each side sensor of ``layout`` (the module's second table):
+    ``X_foot`` at ``foot_height`` and ``X_crouch`` at ``crouch_height`` (m above the
+    ground at the standing height) for X in R1, R2, R3, L1, L2, L3, in that order, each
+    a copy of ``X``'s mount (position and yaw in the body frame, cone, rays, range,
+    noise) at its own height, level: it looks where ``X`` looks, as far.
 
-    What either sees is something the robot can neither step over (it stands at least
-    ``foot_height`` tall, and the front proves a step only below that) nor crouch under
-    (it reaches down to ``crouch_height``, where the crouched robot's top is): the side
-    readings a controller follows are the nearest of ``X``, ``X_foot`` and ``X_crouch``.
+    ``layout`` is the paper's seven as :func:`paper_layout` makes them (the side
+    sensors are found by name). What either beam sees is something the robot can
+    neither step over (it stands at least ``foot_height`` tall, and the front proves a
+    step only below that) nor crouch under (it reaches down to ``crouch_height``, where
+    the crouched robot's top is): the side readings a controller follows are the
+    nearest of ``X``, ``X_foot`` and ``X_crouch``.
     """
     if not 0.0 < foot_height < crouch_height:
         raise InputError(
             "side_extras: need 0 < foot_height < crouch_height (m), got "
             f"{foot_height!r} and {crouch_height!r}"
         )
-    sides = [m for m in paper_layout(geometry) if m.name in SIDE_SENSORS]
+    by_name = {m.name: m for m in layout}
+    missing = [n for n in SIDE_SENSORS if n not in by_name]
+    if missing:
+        raise InputError(
+            f"side_extras: the layout has no side sensor {missing[0]!r} "
+            f"(it needs {', '.join(SIDE_SENSORS)}: paper_layout's)"
+        )
     return tuple(
-        SensorMount(f"{m.name}_{kind}", m.x, m.y, m.yaw, h, range_m, beam_width, rays, noise_std_m)
-        for m in sides
+        dataclasses.replace(by_name[n], name=f"{n}_{kind}", height=h, tilt=0.0)
+        for n in SIDE_SENSORS
         for kind, h in zip(SIDE_BEAM_KINDS, (foot_height, crouch_height), strict=True)
     )
 

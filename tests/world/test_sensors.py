@@ -223,8 +223,9 @@ def test_sensor_info_carries_height_and_tilt_with_defaults() -> None:
 
 
 def test_the_side_beams_sit_on_the_side_sensors_at_the_proof_heights() -> None:
-    sides = side_extras(ROBOT)
-    paper = {m.name: m for m in paper_layout(ROBOT, beam_width=math.radians(45), rays=5)}
+    layout = paper_layout(ROBOT, beam_width=math.radians(45), rays=5)
+    sides = side_extras(layout)
+    paper = {m.name: m for m in layout}
     assert tuple(m.name for m in sides) == SIDE_HEIGHT_BEAMS
     assert set(SIDE_HEIGHT_BEAMS) <= set(HEIGHT_BEAMS)  # not planar: sim marks them so
     for m in sides:
@@ -240,7 +241,9 @@ def test_the_side_beams_sit_on_the_side_sensors_at_the_proof_heights() -> None:
         )
         assert m.height == (FRONT_FOOT_M if m.name.endswith("_foot") else FRONT_CROUCH_M)
     with pytest.raises(InputError, match="foot_height < crouch_height"):
-        side_extras(ROBOT, foot_height=0.2)
+        side_extras(layout, foot_height=0.2)
+    with pytest.raises(InputError, match="the layout has no side sensor 'R1'"):
+        side_extras(layout[:1])
 
 
 @pytest.mark.parametrize(
@@ -259,7 +262,8 @@ def test_a_side_beam_sees_what_the_robot_can_neither_step_over_nor_crouch_under(
     z_min, top = z_range
     bar = Box(0.0, -0.5, 1.0, 0.1, 0.0, top, z_min)  # 0.45 m to the right of the centre
     world = World(ROBOT, (bar,))
-    mounts = paper_layout(ROBOT, beam_width=math.radians(45), rays=5) + side_extras(ROBOT)
+    paper = paper_layout(ROBOT, beam_width=math.radians(45), rays=5)
+    mounts = paper + side_extras(paper)
     distances = ProximitySensors(mounts).distances(world)
     readings = dict(zip([m.name for m in mounts], distances, strict=True))
     hits = {n for n in ("R2", "R2_foot", "R2_crouch") if readings[n] < 1.0}
