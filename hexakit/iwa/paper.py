@@ -58,7 +58,8 @@ import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, fields
 from enum import Enum
-from typing import ClassVar, NamedTuple
+from functools import cache
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
@@ -335,20 +336,11 @@ class PaperIWA:
     #: priority rules read the modes they interrupt from it; ``_enter`` checks each
     #: change against it.
     TRANSITIONS: ClassVar[tuple[Transition, ...]] = PAPER_TRANSITIONS
-    _sources_kept: ClassVar[tuple[tuple[Transition, ...], dict[str, frozenset[Mode]]]]
 
     @classmethod
     def sources(cls, rule: str) -> frozenset[Mode]:
         """The modes ``rule`` (e.g. ``"R1"``) leaves, from :attr:`TRANSITIONS`."""
-        kept: tuple[tuple[Transition, ...], dict[str, frozenset[Mode]]] | None
-        kept = cls.__dict__.get("_sources_kept")  # this class's own, for its own table
-        if kept is None or kept[0] is not cls.TRANSITIONS:
-            kept = (cls.TRANSITIONS, {})
-            cls._sources_kept = kept
-        found = kept[1].get(rule)
-        if found is None:
-            found = kept[1][rule] = _sources(cls.TRANSITIONS, rule)
-        return found
+        return _sources(cls, rule)
 
     @classmethod
     def transition(cls, from_mode: Mode, to_mode: Mode, cause: str) -> Transition:
@@ -542,8 +534,11 @@ class PaperIWA:
         )
 
 
-def _sources(table: tuple[Transition, ...], rule: str) -> frozenset[Mode]:
-    return frozenset(t.from_mode for t in table if t.rule == rule)
+@cache
+def _sources(cls: Any, rule: str) -> frozenset[Mode]:  # cls: a PaperIWA class
+    """:meth:`PaperIWA.sources`, kept per class and rule (keyed by the class, which hashes
+    at once: a key of the table itself would hash its every row at every decision)."""
+    return frozenset(t.from_mode for t in cls.TRANSITIONS if t.rule == rule)
 
 
 def demo(controller: PaperIWA) -> None:  # pragma: no cover - a demonstration for students
