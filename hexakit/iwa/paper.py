@@ -340,7 +340,7 @@ class PaperIWA:
     @classmethod
     def sources(cls, rule: str) -> frozenset[Mode]:
         """The modes ``rule`` (e.g. ``"R1"``) leaves, from :attr:`TRANSITIONS`."""
-        return _sources(cls, rule)
+        return _sources(cls, rule)  # type: ignore[arg-type]  # a class is hashable
 
     @classmethod
     def transition(cls, from_mode: Mode, to_mode: Mode, cause: str) -> Transition:
