@@ -60,7 +60,7 @@ from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
-from hexakit.kinematics.body import robot_fk, robot_points
+from hexakit.kinematics.body import robot_fk, robot_points, rotation_rpy
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
 from hexakit.kinematics.odometry import fit_rigid_2d
 from hexakit.kinematics.support import stability_margin
@@ -244,8 +244,7 @@ def _band(
     if leg_points is not None:
         corners = np.concatenate([plate, leg_points[:, :3].reshape(-1, 3)])
     # The third row of R(roll, pitch, 0): a body point's world height above the origin.
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    z = corners @ np.array([-sp, sr * cp, cr * cp]) + z_m
+    z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
     return float(z.min()), float(z.max())
 
 
@@ -256,14 +255,6 @@ def _plate_corners(geometry: HexapodGeometry) -> FloatArray:
     corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
     corners.setflags(write=False)
     return corners
-
-
-def _level_xy(p: FloatArray, roll: float, pitch: float) -> tuple[float, float]:
-    """The body point ``p`` (3,) m seen from above: x, y of R(roll, pitch, 0)·p, m, in the
-    level heading frame (the first two rows of :func:`rotation_rpy` with yaw 0)."""
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    x, y, z = p
-    return (cp * x + sp * sr * y + sp * cr * z, cr * y - sr * z)
 
 
 MAX_RESERVED_TICKS = 720_000
@@ -611,7 +602,7 @@ class Simulation:
         cols.stance[k] = support
         b = k - cols.block_start
         cols.feet_heading[b] = rest.feet_heading[:, :2]
-        cols.com_xy[b] = _level_xy(self._com, *self._attitude)
+        cols.com_xy[b] = rotation_rpy(*self._attitude, 0.0)[:2] @ self._com  # seen from above
         cols.readings[k] = self.readings
         cols.state[k] = cols.state_code(self.brain.state)
         cols.clearance[k] = self.world.clearance()
