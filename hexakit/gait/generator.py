@@ -86,7 +86,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import NamedTuple, overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -105,7 +105,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_world, to_world_xy
+from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -256,13 +256,30 @@ class GaitOutput(NamedTuple):
     safe pose is kept); NaN on ticks where the pose stayed as it was."""
 
 
-def cycloid(u: FloatArray) -> FloatArray:
-    """The horizontal swing profile s(u) = u − sin(2πu)/(2π): 0 → 1, zero slope at both ends."""
+@overload
+def cycloid(u: float) -> float: ...
+@overload
+def cycloid(u: FloatArray) -> FloatArray: ...
+def cycloid(u: float | FloatArray) -> float | FloatArray:
+    """The horizontal swing profile s(u) = u − sin(2πu)/(2π): 0 → 1, zero slope at both ends.
+
+    ``u`` a float (one leg, as the gait's tick asks) or an array; the same operations
+    either way (``math.sin`` is numpy's to the bit; tested)."""
+    if isinstance(u, float):
+        return u - math.sin(2.0 * math.pi * u) / (2.0 * math.pi)
     return np.asarray(u - np.sin(2.0 * np.pi * u) / (2.0 * np.pi))
 
 
-def lift(u: FloatArray, height: float) -> FloatArray:
-    """The vertical swing profile h·(1 − cos 2πu)/2: 0 → h → 0, zero slope at both ends."""
+@overload
+def lift(u: float, height: float) -> float: ...
+@overload
+def lift(u: FloatArray, height: float) -> FloatArray: ...
+def lift(u: float | FloatArray, height: float) -> float | FloatArray:
+    """The vertical swing profile h·(1 − cos 2πu)/2: 0 → h → 0, zero slope at both ends.
+
+    ``u`` a float or an array, as for :func:`cycloid`."""
+    if isinstance(u, float):
+        return height * 0.5 * (1.0 - math.cos(2.0 * math.pi * u))
     return np.asarray(height * 0.5 * (1.0 - np.cos(2.0 * np.pi * u)))
 
 
@@ -661,13 +678,6 @@ class GaitGenerator:
         # A point of the ground moves in the walking frame opposite the body: it is at
         # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
         moved = twist_displacement(vx, vy, wz, dt)
-        dx, dy, dth = moved
-        cos_t, sin_t = math.cos(-dth), math.sin(-dth)
-
-        def flow(x: float, y: float) -> tuple[float, float]:
-            """to_body_xy(x, y, moved): the same operations, the cos and sin made once a tick."""
-            bx, by = x - dx, y - dy
-            return (bx * cos_t - by * sin_t, bx * sin_t + by * cos_t)
 
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
@@ -681,7 +691,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = flow(x, y)
+                x, y = to_body_xy(x, y, moved)
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -691,7 +701,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = flow(x, y)
+                x, y = to_body_xy(x, y, moved)
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -700,13 +710,13 @@ class GaitGenerator:
                 continue
             # Swing: cover the cycloid's share of the remaining way to touch-down.
             u = u_all[i]
-            s_new, lift_u = _cycloid_lift(u)
+            s_new, lift_u = cycloid(u), lift(u, 1.0)
             s_prev = 0.0 if i in lifting else self._swing_s[i]
             frac = (s_new - s_prev) / (1.0 - s_prev) if s_prev < 1.0 else 1.0
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            plan.lx, plan.ly = flow(plan.lx, plan.ly)
+            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -902,15 +912,6 @@ class GaitGenerator:
 def _check_callable(f: object, name: str, where: str) -> None:
     if f is not None and not callable(f):
         raise GaitError(f"{where}: {name} must be a callable or None, got {f!r}")
-
-
-def _cycloid_lift(u: float) -> tuple[float, float]:
-    """:func:`cycloid` and :func:`lift` (of height 1) of one swing progress u, as floats.
-
-    The same operations in the same order as those two on an array (math.sin and
-    math.cos are numpy's to the bit), without making numpy arrays for one number."""
-    two_pi_u = 2.0 * math.pi * u
-    return u - math.sin(two_pi_u) / (2.0 * math.pi), 0.5 * (1.0 - math.cos(two_pi_u))
 
 
 def _toward(current: float, target: float, max_step: float) -> float:

@@ -19,6 +19,8 @@ from hexakit.gait import (
     GaitGenerator,
     GaitTable,
     MotionCommand,
+    cycloid,
+    lift,
     twist_displacement,
 )
 from hexakit.geometry import phantomx
@@ -236,3 +238,12 @@ def test_the_stroke_checks_kept_answers_are_the_fresh_ones() -> None:
     for twist, pose, h in questions * 2:
         fresh = GaitGenerator(ROBOT)
         assert used._stroke_ok(twist, pose, h) == fresh._stroke_ok(twist, pose, h)
+
+
+@given(st.floats(0.0, 1.0), st.floats(0.0, 0.1))
+def test_the_swing_profiles_of_one_leg_are_those_of_an_array(u: float, height: float) -> None:
+    """The gait's tick asks cycloid and lift of one float per leg: the same numbers, to
+    the bit, as the array form the stroke checks use."""
+    assert cycloid(u) == float(cycloid(np.array([u]))[0])
+    assert lift(u, height) == float(lift(np.array([u]), height)[0])
+    assert isinstance(cycloid(u), float) and isinstance(lift(u, height), float)
