@@ -331,7 +331,6 @@ class GaitGenerator:
     def __post_init__(self) -> None:
         self._neutral = neutral_feet(self.geometry)
         self._ground_z = float(self._neutral[0, 2])
-        self._neutral_list: list[list[float]] = self._neutral.tolist()
         hi = np.array([g.femur + g.tibia for g in self.geometry.legs])
         self._reach_margin_m = self.config.reach_margin * hi  # (6,), metres
         self._stroke_times = np.linspace(0, 1.5 * self.config.stance_time_s, 7).tolist()
@@ -649,9 +648,10 @@ class GaitGenerator:
         retarget = (vx, vy, wz) != self._touchdown_twist
         if retarget:
             # The touch-down points: the neutral feet where the stance flow was half a
-            # stance earlier (ground_motion_inverse, foot by foot in plain floats).
-            back = twist_displacement(vx, vy, wz, 0.5 * c.stance_time_s)
-            self._touchdown = [[*to_world_xy(x, y, back), z] for x, y, z in self._neutral_list]
+            # stance earlier.
+            self._touchdown = ground_motion_inverse(
+                self._neutral, vx, vy, wz, 0.5 * c.stance_time_s
+            ).tolist()
             self._touchdown_twist = (vx, vy, wz)
 
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
