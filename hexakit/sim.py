@@ -22,6 +22,11 @@ terrain (:meth:`Simulation._ground_height`). Every rate is fixed; a run
 goes to the scenario's duration (or an optional step cap, :attr:`SimConfig.max_steps`)
 and ends early at the goal; its log says which (``stop_reason``) and how it was made
 (:meth:`Simulation.meta`), so that :func:`replay` repeats it exactly.
+
+:func:`run_batch` steps many runs together, tick by tick: each run's sensors,
+controller and gait (:meth:`Simulation._before_joints`), then every robot's joints in
+one bank and their joint points in one call, then each run's contact, odometry, world
+and log row (:meth:`Simulation._after_joints`); each log is the log of its run alone.
 """
 
 from __future__ import annotations
