@@ -72,7 +72,7 @@ from hexakit.kinematics.support import stability_margin
 from hexakit.mapping.grid import MapSnapshot
 from hexakit.planar import to_world, to_world_xy
 from hexakit.simlog import BLOCK_TICKS, SimLog, metrics, save_outputs
-from hexakit.world import ProximitySensors, Scenario, World, load_scenario
+from hexakit.world import FlatGround, ProximitySensors, Scenario, World, load_scenario
 from hexakit.world.scenario import MAX_DURATION_S
 from hexakit.world.sensors import HEIGHT_BEAMS
 
@@ -408,6 +408,7 @@ class Simulation:
         self.rng = np.random.default_rng(cfg.seed)
         self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena, terrain=sc.terrain)
         self._plate = _plate_corners(self.geometry)
+        self._flat_terrain = isinstance(self.world.terrain, FlatGround)
         self.sensors = ProximitySensors(sc.sensors.mounts(self.geometry), self.rng)
         self._sensor_info = tuple(  # what a controller knows of each sensor (body frame)
             SensorInfo(
@@ -482,6 +483,8 @@ class Simulation:
         (x, y, yaw: world frame). The sensors place a beam at that terrain height +
         the mount's height + this offset, so a body raised onto a bar by its feet
         carries its beams up with it."""
+        if self._flat_terrain:  # FlatGround: z = 0 everywhere
+            return z_m - 0.0 - self.geometry.standing_height
         terrain = float(np.asarray(self.world.terrain.height_at(centre[0], centre[1])))
         return z_m - terrain - self.geometry.standing_height
 
@@ -500,7 +503,10 @@ class Simulation:
     def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """The ground's height (m, world z) under world points (x, y): the one place the
         loop asks where the ground is (the gait and the contact use it). The world's
-        ground: the terrain, raised onto obstacles low enough to stand on."""
+        ground: the terrain, raised onto obstacles low enough to stand on. The loop's
+        callers pass flat float arrays of one shape: those skip the public checks."""
+        if x.ndim == 1 and x.shape == y.shape:
+            return self.world._ground_height(x, y)
         return self.world.ground_height(x, y)
 
     def _walk_to_world(self, xy: FloatArray) -> tuple[FloatArray, FloatArray]:
