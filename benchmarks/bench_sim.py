@@ -9,6 +9,7 @@ that code too, in a subprocess of the same run, and printed as a ratio. Run:
 
     .venv/bin/python benchmarks/bench_sim.py
     .venv/bin/python benchmarks/bench_sim.py --baseline ../old-checkout --no-profile
+    .venv/bin/python benchmarks/bench_sim.py --stages --no-profile   # each stage by the clock
 """
 
 from __future__ import annotations
@@ -88,12 +89,97 @@ def profile(scenario_name: str) -> None:
         print(f"  {label:<42} {100 * cum / step_total:5.1f} %")
 
 
+# Stages timed by the clock (--stages): (module, attribute path, label). Nested stages
+# (indented labels) are parts of the stage above them.
+CLOCKED = [
+    ("hexakit.gait.generator", "GaitGenerator.step", "gait tick (all of it)"),
+    ("hexakit.gait.generator", "GaitGenerator._solve", "  reach guard + IK"),
+    ("hexakit.gait.generator", "GaitGenerator._set_target", "  feasibility of a new command"),
+    ("hexakit.gait.generator", "GaitGenerator._shorten_steps", "  footholds of a step"),
+    ("hexakit.gait.generator", "GaitGenerator._ground_in_walk", "  ground under the feet"),
+    ("hexakit.gait.generator", "GaitGenerator._pose_goal", "  levelling"),
+    ("hexakit.gait.generator", "GaitGenerator._margin", "  stability margin of a new pose"),
+    ("hexakit.control.joints", "JointBank.advance", "PID + servo (10 periods, 18 joints)"),
+    ("hexakit.sim", "stance_load_torque", "gravity load (J^T f)"),
+    ("hexakit.sim", "robot_points", "joint points (FK of the actual joints)"),
+    ("hexakit.sim", "_rest", "ground contact (how the body rests)"),
+    ("hexakit.sim", "fit_rigid_2d", "stance odometry (rigid 2D fit)"),
+    ("hexakit.sim", "_band", "body height band"),
+    ("hexakit.world.world", "World.step", "world step (pymunk)"),
+    ("hexakit.world.world", "World.clearance", "clearance query (pymunk)"),
+    ("hexakit.world.world", "World.set_robot_band", "obstacles the band meets"),
+    ("hexakit.world.world", "World._ground_height", "ground height (gait, contact, footholds)"),
+    ("hexakit.world.world", "World.foot_blocked", "footholds in obstacles"),
+    ("hexakit.world.sensors", "ProximitySensors.distances", "sensors (ray casts, 20 Hz)"),
+    ("hexakit.sim", "Simulation._observe", "observation for the controller"),
+]
+
+
+def stages(scenario_name: str) -> None:
+    """Real (clock) time per tick of each stage: every stage function wrapped by a timer
+    (~0.3 µs a call of overhead; the profiler's figures are inflated by its own)."""
+    import importlib
+    from collections import Counter
+
+    from hexakit.sim import SimConfig, Simulation, controller_for
+    from hexakit.world import load_scenario
+
+    spent: Counter[str] = Counter()
+    calls: Counter[str] = Counter()
+
+    def timed(f, label):  # type: ignore[no-untyped-def]
+        def wrapper(*args, **kwargs):  # type: ignore[no-untyped-def]
+            t0 = time.perf_counter()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                spent[label] += time.perf_counter() - t0
+                calls[label] += 1
+
+        return wrapper
+
+    undo = []
+    for module, path, label in CLOCKED:
+        owner = importlib.import_module(module)
+        *parents, name = path.split(".")
+        for parent in parents:
+            owner = getattr(owner, parent)
+        f = getattr(owner, name, None)
+        if f is None:
+            print(f"  ({module}.{path} not found: not timed)")
+            continue
+        undo.append((owner, name, f))
+        setattr(owner, name, timed(f, label))
+    scenario = load_scenario(scenario_name)
+    controller = controller_for(scenario)
+    decide = type(controller).decide
+    undo.append((type(controller), "decide", decide))
+    type(controller).decide = timed(decide, "controller decision (20 Hz)")  # type: ignore[method-assign]
+    try:
+        sim = Simulation(scenario, controller, SimConfig())
+        t0 = time.perf_counter()
+        log = sim.run()
+        total = time.perf_counter() - t0
+    finally:
+        for owner, name, f in reversed(undo):
+            setattr(owner, name, f)
+    n = len(log.t)
+    print(f"where a tick goes, by the clock ({1e6 * total / n:.0f} µs per tick with the timers):")
+    for _, _, label in [*CLOCKED, ("", "", "controller decision (20 Hz)")]:
+        if calls[label]:
+            print(
+                f"  {label:<44} {1e6 * spent[label] / n:6.1f} µs per tick "
+                f"({calls[label] / n:.2f} calls, {1e6 * spent[label] / calls[label]:.1f} µs each)"
+            )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="multi")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--baseline", help="a checkout of other code to measure beside")
     parser.add_argument("--no-profile", action="store_true")
+    parser.add_argument("--stages", action="store_true", help="also time each stage by the clock")
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -122,6 +208,8 @@ def main() -> None:
             f"{old['factor']:.1f}x; this code is {old['us_per_tick'] / now['us_per_tick']:.2f}x "
             "as fast"
         )
+    if args.stages:
+        stages(args.scenario)
     if not args.no_profile:
         profile(args.scenario)
 
