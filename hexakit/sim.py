@@ -253,6 +253,10 @@ def _band(
     return float(z.min()), float(z.max())
 
 
+_FEW_POINTS = 8
+"""Up to this many points, a planar transform in plain floats beats numpy's."""
+
+
 @functools.lru_cache(maxsize=8)
 def _plate_corners(geometry: HexapodGeometry) -> FloatArray:
     """(2k, 3) m, body frame: the outline's corners at the plate's bottom and top."""
@@ -510,8 +514,15 @@ class Simulation:
         return self.world.ground_height(x, y)
 
     def _walk_to_world(self, xy: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """(k, 2) walking-frame xy → world x, y (k,), m: the body's planar pose applied."""
-        w = to_world(xy, self.world.pose)
+        """(k, 2) walking-frame xy → world x, y (k,), m: the body's planar pose applied.
+        A handful of points (the feet) go point by point in plain floats
+        (:func:`~hexakit.planar.to_world_xy`, the same operations as
+        :func:`~hexakit.planar.to_world`, cheaper for a few points)."""
+        pose = self.world.pose
+        if 0 < len(xy) <= _FEW_POINTS:
+            wx, wy = zip(*(to_world_xy(x, y, pose) for x, y in xy.tolist()), strict=True)
+            return np.array(wx), np.array(wy)
+        w = to_world(xy, pose)
         return w[:, 0], w[:, 1]
 
     def _walk_ground(self, xy: FloatArray) -> FloatArray:

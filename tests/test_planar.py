@@ -34,15 +34,18 @@ def test_world_and_body_are_inverse(x: float, y: float, px: float, py: float, ya
 def test_arrays_equal_the_scalar_forms(
     pts: list[tuple[float, float]], px: float, py: float, yaw: float
 ) -> None:
+    # The same operations either way, so the same bits (the loop picks whichever form is
+    # cheaper for the number of points it has: sim.Simulation._walk_to_world).
     pose = (px, py, yaw)
     world = to_world(np.array(pts), pose)
     assert world.shape == (len(pts), 2)
-    for (x, y), w in zip(pts, world, strict=True):
-        assert np.allclose(w, to_world_xy(x, y, pose), atol=1e-12)
-    assert np.allclose(to_body(world, pose), pts, atol=1e-9)
-    assert np.allclose(
-        rotate(np.array(pts), yaw), [rotate_xy(x, y, yaw) for x, y in pts], atol=1e-12
-    )
+    assert [tuple(w) for w in world.tolist()] == [to_world_xy(x, y, pose) for x, y in pts]
+    body = to_body(world, pose)
+    assert [tuple(b) for b in body.tolist()] == [to_body_xy(x, y, pose) for x, y in world.tolist()]
+    assert np.allclose(body, pts, atol=1e-9)
+    assert [tuple(r) for r in rotate(np.array(pts), yaw).tolist()] == [
+        rotate_xy(x, y, yaw) for x, y in pts
+    ]
 
 
 def test_batches_of_poses_broadcast() -> None:
