@@ -177,6 +177,10 @@ class JointBank:
         self.gains = gains if gains is not None else PIDGains()
         self.servo = servo if servo is not None else ServoModel()
         self.servo_dt = float(servo_dt)
+        # The period as a 0-d array for ServoModel.step: numpy multiplies an array by a
+        # 0-d array faster than by a Python float (the same numbers). (PID.update keeps
+        # its own.)
+        self._dt = np.array(self.servo_dt)
         self.pid = PID(self.gains, self.servo.torque_limit_nm, shape)
         self.shape: tuple[int, ...] = tuple(self.pid.shape)
         self.track_iae = bool(track_iae)
@@ -259,14 +263,14 @@ class JointBank:
         Returns the next ``z`` (a new array), the last applied torque (N·m) and ``iae``
         with each period's |r − θ|·dt added (None stays None).
         """
-        servo, dt = self.servo, self.servo_dt
+        servo, dt = self.servo, self._dt
         r, ext = z[5], z[6]
         theta, omega = z[0], z[1]
         pid.integral, pid.derivative, pid.previous = z[2], z[3], z[4]
         for _ in range(periods):
             if iae is not None:
                 iae = iae + np.abs(r - theta) * dt
-            u = pid.update(r, theta, dt)
+            u = pid.update(r, theta, self.servo_dt)
             theta, omega, tau = servo.step(theta, omega, u, ext, dt)
         nxt = np.empty_like(z)
         nxt[0] = theta

@@ -29,6 +29,9 @@ from hexakit.errors import InputError
 
 FloatArray = NDArray[np.float64]
 
+_ZERO = np.zeros(())
+_ZERO.flags.writeable = False
+
 
 @dataclass(frozen=True)
 class PIDGains:
@@ -113,13 +116,22 @@ class PID:
                 f"got {output_limit!r}"
             )
         self.gains = gains
-        self.output_limit = float(output_limit)
+        # The limit and the zero the update compares with, as 0-d arrays: numpy combines
+        # an array with a 0-d array faster than with a Python float (the same numbers).
+        self._high = np.array(float(output_limit))
+        self._low = np.array(-float(output_limit))
+        self._set_period(0.001)  # (a first period: update keeps the one it is given)
         kp, ki, kd = gains.arrays()
         self.shape = np.broadcast_shapes(shape, kp.shape, ki.shape, kd.shape)
         # Gains at the joints' full shape: an array-array product is faster than a
         # broadcast one on small arrays, and gives the same numbers.
         self.kp, self.ki, self.kd = (np.broadcast_to(g, self.shape).copy() for g in (kp, ki, kd))
         self.reset(np.zeros(self.shape))
+
+    @property
+    def output_limit(self) -> float:
+        """Saturation of the output, N·m (set when the controller is made)."""
+        return float(self._high)
 
     def reset(self, measurement: ArrayLike) -> None:
         """Zero the integral and derivative; take ``measurement`` as the previous angle."""
@@ -129,17 +141,28 @@ class PID:
             np.asarray(measurement, dtype=np.float64), self.shape
         ).copy()
 
-    def update(self, setpoint: FloatArray, measurement: FloatArray, dt: float) -> FloatArray:
+    def _set_period(self, dt: float | FloatArray) -> None:
+        """Keep the period ``dt`` (s) and the derivative filter's a = dt / (tf + dt) as
+        0-d arrays for :meth:`update` (the same numbers as floats, combined faster)."""
+        self._dt_s = float(dt)
+        self._dt = np.array(self._dt_s)
+        self._a = np.array(self._dt_s / (self.gains.derivative_filter_s + self._dt_s))
+
+    def update(
+        self, setpoint: FloatArray, measurement: FloatArray, dt: float | FloatArray
+    ) -> FloatArray:
         """One controller step at period ``dt`` seconds; returns the torque command, N·m.
 
         ``setpoint`` and ``measurement`` are float arrays (rad) of the controller's shape
-        (or broadcasting to it). This is the one implementation of the PID equations:
-        :class:`~hexakit.control.joints.JointBank` runs it, and builds its exact
-        multi-period maps from it. It checks nothing (it runs inside the servo loop);
-        the callers check their inputs once.
+        (or broadcasting to it); ``dt`` is a float or a 0-d array. This is the one
+        implementation of the PID equations: :class:`~hexakit.control.joints.JointBank`
+        runs it, and builds its exact multi-period maps from it. It checks nothing (it
+        runs inside the servo loop); the callers check their inputs once.
         """
+        if dt != self._dt_s:  # a new period: its constants (see _set_period)
+            self._set_period(dt)
+        dt, a = self._dt, self._a
         error = setpoint - measurement
-        a = dt / (self.gains.derivative_filter_s + dt)
         raw_rate = (measurement - self.previous) / dt
         self.derivative = self.derivative + a * (raw_rate - self.derivative)
         self.previous = measurement
@@ -147,9 +170,9 @@ class PID:
         kp_e, kd_d = self.kp * error, self.kd * self.derivative
         u = kp_e + self.ki * trial - kd_d
         # Anti-windup: do not integrate while saturated in the direction of the error.
-        winding = (np.abs(u) > self.output_limit) & (error * u > 0)
+        winding = (np.abs(u) > self._high) & (error * u > _ZERO)
         self.integral = np.where(winding, self.integral, trial)
         u = kp_e + self.ki * self.integral - kd_d
         # np.minimum(np.maximum(...)) is np.clip, without np.clip's per-call overhead.
-        out: FloatArray = np.minimum(np.maximum(u, -self.output_limit), self.output_limit)
+        out: FloatArray = np.minimum(np.maximum(u, self._low), self._high)
         return out

@@ -21,6 +21,7 @@ our estimate: a small coreless motor's rotor (about 2.5e-8 kg·m²) seen through
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -72,13 +73,28 @@ class ServoModel:
                 f"ServoModel.damping_nms must be a non-negative number, got {self.damping_nms!r}"
             )
 
+    @functools.cached_property
+    def _constants(self) -> tuple[FloatArray, ...]:
+        """-τ_max, τ_max, -ω_max, ω_max, b and J as 0-d arrays, for :meth:`step`: numpy
+        combines an array with a 0-d array faster than with a Python float (the same
+        numbers). The model is frozen, so they cannot drift from its fields."""
+        values = (
+            -self.torque_limit_nm,
+            self.torque_limit_nm,
+            -self.speed_limit_radps,
+            self.speed_limit_radps,
+            self.damping_nms,
+            self.inertia_kgm2,
+        )
+        return tuple(np.array(float(v)) for v in values)
+
     def step(
         self,
         theta: FloatArray,
         omega: FloatArray,
         torque: FloatArray,
         external_torque: FloatArray | float,
-        dt: float,
+        dt: float | FloatArray,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """One semi-implicit Euler step of every joint (arrays broadcast).
 
@@ -90,7 +106,8 @@ class ServoModel:
             Commanded motor torque (clipped here to ±``torque_limit_nm``).
         external_torque : ndarray or float, N·m
             Torque on the joint from outside (gravity, contact).
-        dt : float, s
+        dt : float or 0-d ndarray, s
+            (A 0-d array is faster: numpy multiplies by it faster than by a float.)
 
         Returns
         -------
@@ -102,10 +119,10 @@ class ServoModel:
         multi-period maps from it. It checks nothing (it runs inside the servo loop).
         """
         # np.minimum(np.maximum(...)) is np.clip without its per-call overhead.
-        tau_max, w_max = self.torque_limit_nm, self.speed_limit_radps
-        tau = np.minimum(np.maximum(torque, -tau_max), tau_max)
-        accel = (tau - self.damping_nms * omega + external_torque) / self.inertia_kgm2
-        omega = np.minimum(np.maximum(omega + accel * dt, -w_max), w_max)
+        tau_low, tau_high, w_low, w_high, damping, inertia = self._constants
+        tau = np.minimum(np.maximum(torque, tau_low), tau_high)
+        accel = (tau - damping * omega + external_torque) / inertia
+        omega = np.minimum(np.maximum(omega + accel * dt, w_low), w_high)
         return theta + omega * dt, omega, tau
 
 

@@ -87,3 +87,30 @@ def test_gains_validation() -> None:
         PIDGains(derivative_filter_s=-0.1)
     with pytest.raises(InputError, match="output_limit must be a positive torque"):
         PID(PIDGains(), output_limit=0.0, shape=())
+
+
+def test_a_new_period_is_taken_at_once() -> None:
+    """update keeps the constants of its last period (as 0-d arrays); another dt, given
+    as a float or a 0-d array, gives what a fresh controller at that period gives."""
+    rng = np.random.default_rng(2)
+    r, m = rng.uniform(-1, 1, (2, 6, 3))
+    for dt in (0.002, np.array(0.002)):
+        pid, fresh = (PID(PIDGains(), output_limit=1.5, shape=(6, 3)) for _ in range(2))
+        pid.update(r, m, 0.001)
+        pid.reset(np.zeros((6, 3)))
+        fresh.reset(np.zeros((6, 3)))
+        np.testing.assert_array_equal(pid.update(r, m, dt), fresh.update(r, m, 0.002))
+        np.testing.assert_array_equal(pid.derivative, fresh.derivative)
+    assert pid.output_limit == 1.5
+
+
+def test_servo_step_takes_a_float_or_a_0d_period() -> None:
+    rng = np.random.default_rng(3)
+    theta, omega, torque, ext = rng.uniform(-3, 3, (4, 6, 3))
+    servo = ServoModel()
+    for a, b in zip(
+        servo.step(theta, omega, torque, ext, 0.001),
+        servo.step(theta, omega, torque, ext, np.array(0.001)),
+        strict=True,
+    ):
+        np.testing.assert_array_equal(a, b)
