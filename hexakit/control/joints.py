@@ -272,7 +272,7 @@ class JointBank:
                 iae = iae + np.abs(r - theta) * dt
             u = pid.update(r, theta, self.servo_dt)
             theta, omega, tau = servo.step(theta, omega, u, ext, dt)
-        nxt = np.empty_like(z)
+        nxt = np.empty(z.shape)
         nxt[0] = theta
         nxt[1] = omega
         nxt[2] = pid.integral
@@ -282,11 +282,15 @@ class JointBank:
         return nxt, tau, iae
 
     def _inputs(self, target: ArrayLike, external_torque: ArrayLike, where: str) -> FloatArray:
-        """This state with the inputs: a new (7, *shape) array."""
-        z = np.empty((7, *self.shape))
-        z[:5] = self._z[:5]
-        z[5] = self._joint_array(target, "target", where)
-        z[6] = self._joint_array(external_torque, "external_torque", where)
+        """This state with the inputs (checked here, at the edge) in its rows 5 and 6:
+        the bank's own (7, *shape) array, not a copy. The tick then makes a new array
+        for the state after it, so no array handed out (``theta``, ``omega``, the PID's
+        state: rows 0-4) ever changes."""
+        r = self._joint_array(target, "target", where)
+        e = self._joint_array(external_torque, "external_torque", where)
+        z = self._z
+        z[5] = r
+        z[6] = e
         return z
 
     def substep(self, target: ArrayLike, external_torque: ArrayLike = 0.0) -> FloatArray:
@@ -401,8 +405,9 @@ class JointBank:
     def _advance_mapped(self, z: FloatArray, n: int) -> FloatArray:
         """n periods by the linear maps where no joint touches a limit, and by the
         reference for every period where one might, decided robot by robot."""
-        iae = None if self._iae is None else self._iae.reshape(self._robots(z).shape[1:])
-        out, iae = self._run_mapped(np.ascontiguousarray(self._robots(z)), n, iae)
+        robots = self._robots(z)
+        iae = None if self._iae is None else self._iae.reshape(robots.shape[1:])
+        out, iae = self._run_mapped(np.ascontiguousarray(robots), n, iae)
         if iae is not None:
             self._iae = iae.reshape(self.shape)
         return out.reshape(z.shape)
@@ -432,22 +437,27 @@ class JointBank:
             size[:, :n].max() <= servo.torque_limit_nm
             and size[:, n:].max() <= servo.speed_limit_radps
         )
-        if robots == 1 and not quiet_all:  # one robot, touching a limit
-            over1 = (size.max(axis=(0, 2)) > maps.limits[:, 0]).tolist()
-            j, run = _stretch([a or b for a, b in zip(over1[:n], over1[n:], strict=True)])
-            return self._run_stretch(z, Y, j, run, n, iae)
+        if not quiet_all:
+            # |row| of every joint type at once: (2n, R·J) (a maximum of the three
+            # slices is cheaper than a reduction over two axes, and the same numbers).
+            size = np.maximum.reduce(size, axis=0)
+            if robots == 1:  # one robot, touching a limit
+                over1 = (size.max(axis=1) > maps.limits[:, 0]).tolist()
+                j, run = _stretch([a or b for a, b in zip(over1[:n], over1[n:], strict=True)])
+                return self._run_stretch(z, Y, j, run, n, iae)
         if iae is not None:
             iae = iae.copy()  # the caller's array is not changed
         out = np.empty(z.shape)
         out[5:] = z[5:]
         theta_k = Y[:, 2 * n + 5 :]
-        final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0).reshape(5, robots, legs, 3)
+        final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0)  # (5, R·J, 3)
         if quiet_all:  # no joint of any robot touches a limit: the maps alone
-            out[:5] = final
+            out.reshape(7, -1, 3)[:5] = final
             if iae is not None:
                 iae += self._iae_of(theta_k, zt[:, 5:6], robots, legs)
             return out, iae
-        per_robot = size.reshape(3, 2 * n, robots, legs).max(axis=(0, 3))  # (2n, R)
+        final = final.reshape(5, robots, legs, 3)
+        per_robot = size.reshape(2 * n, robots, legs).max(axis=2)  # (2n, R)
         over = per_robot > maps.limits  # |u_j| over the torque limit, |ω_j| the speed's
         touched = over[:n] | over[n:]  # (n, R): period j touches a limit
         quiet = ~touched.any(axis=0)
