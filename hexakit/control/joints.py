@@ -106,8 +106,8 @@ class _Maps(NamedTuple):
     """The linear maps of ``m`` servo periods, per joint type, from z = (x_0, r, τ_ext)."""
 
     predict: FloatArray
-    """(3, 2m + 5 [+ m], 7): rows u_0…u_{m-1}, ω_1…ω_m (before any clipping), x_m
-    (5 rows), and with the IAE θ_0…θ_{m-1}."""
+    """(3, 2m [+ m] + 5, 7): rows u_0…u_{m-1}, ω_1…ω_m (before any clipping), with the
+    IAE θ_0…θ_{m-1}, and last x_m (5 rows)."""
     state: FloatArray
     """(m, 3, 5, 7): x_k for k = 0…m-1."""
     limits: FloatArray
@@ -371,9 +371,9 @@ class JointBank:
             powers.append(G @ powers[-1])
         rows = [u_row @ powers[k] for k in range(m)]  # u_0 … u_{m-1}
         rows += [powers[k][:, 1:2] for k in range(1, m + 1)]  # ω_1 … ω_m
-        rows.append(powers[m][:, :5])  # x_m
         if self._iae is not None:
             rows += [powers[k][:, 0:1] for k in range(m)]  # θ_0 … θ_{m-1}
+        rows.append(powers[m][:, :5])  # x_m, last: the state after the m periods
         limits = np.repeat([self.servo.torque_limit_nm, self.servo.speed_limit_radps], m)
         maps = _Maps(
             np.concatenate(rows, axis=1),
@@ -412,6 +412,18 @@ class JointBank:
             self._iae = iae.reshape(self.shape)
         return out.reshape(z.shape)
 
+    def _predict(self, z: FloatArray, m: int) -> FloatArray:
+        """The maps' rows (:class:`_Maps`) of ``m`` periods from ``z`` (7, R, J, 3), as
+        (rows + 2, R·J, 3): each row an array of the joints, and two rows left after x_m
+        for the inputs, so that the last 7 rows can hold the state after the m periods."""
+        predict = self._linear_maps(m).predict
+        rows = predict.shape[1]
+        Y = np.empty((rows + 2, z.shape[1] * z.shape[2], 3))
+        # Per joint type t: Y[:, :, t] = predict[t] @ z[:, :, t] (a matmul written into
+        # the joints' layout, each element the same sum as in a row-major result).
+        np.matmul(predict, z.reshape(7, -1, 3).transpose(2, 0, 1), out=Y[:rows].transpose(2, 0, 1))
+        return Y
+
     def _run_mapped(
         self, z: FloatArray, n: int, iae: FloatArray | None
     ) -> tuple[FloatArray, FloatArray | None]:
@@ -428,52 +440,41 @@ class JointBank:
         depends on that robot's column only).
         """
         robots, legs = z.shape[1], z.shape[2]
-        maps = self._linear_maps(n)
-        zt = z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, 7, R·J) view
-        Y = maps.predict @ zt  # (3, rows, R·J)
-        size = np.abs(Y[:, : 2 * n])  # |u_j| for j < n, then |ω_j| for 0 < j <= n
+        Y = self._predict(z, n)
+        size = np.abs(Y[: 2 * n])  # |u_j| for j < n, then |ω_j| for 0 < j <= n
         servo = self.servo
         quiet_all = (
-            size[:, :n].max() <= servo.torque_limit_nm
-            and size[:, n:].max() <= servo.speed_limit_radps
+            size[:n].max() <= servo.torque_limit_nm and size[n:].max() <= servo.speed_limit_radps
         )
-        if not quiet_all:
-            # |row| of every joint type at once: (2n, R·J) (a maximum of the three
-            # slices is cheaper than a reduction over two axes, and the same numbers).
-            size = np.maximum.reduce(size, axis=0)
-            if robots == 1:  # one robot, touching a limit
-                over1 = (size.max(axis=1) > maps.limits[:, 0]).tolist()
-                j, run = _stretch([a or b for a, b in zip(over1[:n], over1[n:], strict=True)])
-                return self._run_stretch(z, Y, j, run, n, iae)
+        limits = self._linear_maps(n).limits
+        if robots == 1 and not quiet_all:  # one robot, touching a limit
+            over1 = (size.reshape(2 * n, -1).max(axis=1) > limits[:, 0]).tolist()
+            j, run = _stretch([a or b for a, b in zip(over1[:n], over1[n:], strict=True)])
+            return self._run_stretch(z, Y, j, run, n, iae)
+        Y[-2:] = z[5:].reshape(2, -1, 3)  # the inputs after x_m: the state after the n periods
+        out = Y[-7:].reshape(z.shape)
         if iae is not None:
             iae = iae.copy()  # the caller's array is not changed
-        out = np.empty(z.shape)
-        out[5:] = z[5:]
-        theta_k = Y[:, 2 * n + 5 :]
-        final = Y[:, 2 * n : 2 * n + 5].transpose(1, 2, 0)  # (5, R·J, 3)
+            tick_iae = self._iae_of(Y[2 * n : 3 * n], z[5], robots, legs)
         if quiet_all:  # no joint of any robot touches a limit: the maps alone
-            out.reshape(7, -1, 3)[:5] = final
             if iae is not None:
-                iae += self._iae_of(theta_k, zt[:, 5:6], robots, legs)
+                iae += tick_iae
             return out, iae
-        final = final.reshape(5, robots, legs, 3)
-        per_robot = size.reshape(2 * n, robots, legs).max(axis=2)  # (2n, R)
-        over = per_robot > maps.limits  # |u_j| over the torque limit, |ω_j| the speed's
+        per_robot = size.reshape(2 * n, robots, -1).max(axis=2)  # (2n, R)
+        over = per_robot > limits  # |u_j| over the torque limit, |ω_j| the speed's
         touched = over[:n] | over[n:]  # (n, R): period j touches a limit
         quiet = ~touched.any(axis=0)
-        if quiet.any():
-            out[:5, quiet] = final[:, quiet]
-            if iae is not None:
-                iae[quiet] += self._iae_of(theta_k, zt[:, 5:6], robots, legs)[quiet]
+        if iae is not None and quiet.any():
+            iae[quiet] += tick_iae[quiet]
         groups: dict[tuple[int, int], list[int]] = {}
         for i in np.flatnonzero(~quiet).tolist():
             groups.setdefault(_stretch(touched[:, i].tolist()), []).append(i)
-        cols = Y.reshape(3, -1, robots, legs)
+        cols = Y.reshape(len(Y), robots, legs, 3)
         for (j, run), members in groups.items():
             idx = np.array(members)
             ig = None if iae is None else iae[idx]
             zg, ig = self._run_stretch(
-                z[:, idx], cols[:, :, idx].reshape(3, -1, len(idx) * legs), j, run, n, ig
+                z[:, idx], cols[:, idx].reshape(len(Y), -1, 3), j, run, n, ig
             )
             out[:, idx] = zg
             if iae is not None and ig is not None:
@@ -484,7 +485,7 @@ class JointBank:
         self, z: FloatArray, Y: FloatArray, j: int, run: int, n: int, iae: FloatArray | None
     ) -> tuple[FloatArray, FloatArray | None]:
         """Robots ``z`` (7, G, J, 3) whose first touching period is ``j`` and whose
-        touching stretch ends before ``run``: the maps' prediction ``Y`` (3, rows, G·J)
+        touching stretch ends before ``run``: the maps' prediction ``Y`` (rows, G·J, 3)
         up to j, the reference through the stretch, then :meth:`_run_mapped` for the
         periods left of the n."""
         z = np.ascontiguousarray(z)  # (a robot subset from fancy indexing may not be)
@@ -492,8 +493,7 @@ class JointBank:
         if j > 0:  # the maps up to period j: exact, no limit before it
             zt = z.reshape(7, -1, 3).transpose(2, 0, 1)
             if iae is not None:
-                theta_k = Y[:, 2 * n + 5 : 2 * n + 5 + j]
-                iae = iae + self._iae_of(theta_k, zt[:, 5:6], z.shape[1], legs)
+                iae = iae + self._iae_of(Y[2 * n : 2 * n + j], z[5], z.shape[1], legs)
             zj = np.empty(z.shape)
             zj.reshape(7, -1, 3)[:5] = (self._linear_maps(n).state[j] @ zt).transpose(1, 2, 0)
             zj[5:] = z[5:]
@@ -504,9 +504,9 @@ class JointBank:
         return z, iae
 
     def _iae_of(self, theta_k: FloatArray, r: FloatArray, robots: int, legs: int) -> FloatArray:
-        """Σ_k |r − θ_k|·dt over the periods of ``theta_k`` (3, k, R·J), as (R, J, 3)."""
-        e = (np.abs(r - theta_k) * self.servo_dt).sum(axis=1)  # (3, R·J)
-        return np.asarray(e.T.reshape(robots, legs, 3))
+        """Σ_k |r − θ_k|·dt over the periods of ``theta_k`` (k, R·J, 3), as (R, J, 3)."""
+        e = (np.abs(r.reshape(-1, 3) - theta_k) * self.servo_dt).sum(axis=0)  # (R·J, 3)
+        return np.asarray(e.reshape(robots, legs, 3))
 
 
 def advance_together(

@@ -153,3 +153,23 @@ def test_advance_together_checks_and_falls_back() -> None:
         advance_together([a], [np.zeros((6, 3))], 0)
     with pytest.raises(InputError, match=r"target must be numbers broadcasting .* \(6, 3\)"):
         advance_together([a, JointBank()], [np.zeros((6, 3)), np.zeros((5, 3))], 10)
+
+
+@settings(max_examples=50)
+@given(
+    st.integers(1, 4),
+    st.sampled_from([1, 4, 10]),
+    st.booleans(),
+    st.data(),
+)
+def test_the_prediction_in_the_joints_layout_is_the_matrix_product(
+    robots: int, m: int, track_iae: bool, data: st.DataObject
+) -> None:
+    """JointBank._predict writes ``predict @ z`` per joint type straight into a
+    (rows, R·J, 3) array: bit for bit the row-major product it is read as."""
+    z = data.draw(arrays(np.float64, (7, robots, 6, 3), elements=st.floats(-1e3, 1e3)))
+    bank = JointBank(shape=(robots, 6, 3), track_iae=track_iae)
+    predict = bank._linear_maps(m).predict
+    want = predict @ z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, rows, R·J)
+    got = bank._predict(z, m)[: predict.shape[1]]  # (rows, R·J, 3)
+    np.testing.assert_array_equal(got, want.transpose(1, 2, 0))
