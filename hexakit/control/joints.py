@@ -412,11 +412,11 @@ class JointBank:
             self._iae = iae.reshape(self.shape)
         return out.reshape(z.shape)
 
-    def _predict(self, z: FloatArray, m: int) -> FloatArray:
-        """The maps' rows (:class:`_Maps`) of ``m`` periods from ``z`` (7, R, J, 3), as
+    def _predict(self, z: FloatArray, maps: _Maps) -> FloatArray:
+        """The rows of ``maps`` (:class:`_Maps`) from ``z`` (7, R, J, 3), as
         (rows + 2, R·J, 3): each row an array of the joints, and two rows left after x_m
-        for the inputs, so that the last 7 rows can hold the state after the m periods."""
-        predict = self._linear_maps(m).predict
+        for the inputs, so that the last 7 rows can hold the state after the periods."""
+        predict = maps.predict
         rows = predict.shape[1]
         Y = np.empty((rows + 2, z.shape[1] * z.shape[2], 3))
         # Per joint type t: Y[:, :, t] = predict[t] @ z[:, :, t] (a matmul written into
@@ -440,13 +440,14 @@ class JointBank:
         depends on that robot's column only).
         """
         robots, legs = z.shape[1], z.shape[2]
-        Y = self._predict(z, n)
+        maps = self._linear_maps(n)
+        Y = self._predict(z, maps)
         size = np.abs(Y[: 2 * n])  # |u_j| for j < n, then |ω_j| for 0 < j <= n
         servo = self.servo
         quiet_all = (
             size[:n].max() <= servo.torque_limit_nm and size[n:].max() <= servo.speed_limit_radps
         )
-        limits = self._linear_maps(n).limits
+        limits = maps.limits
         if robots == 1 and not quiet_all:  # one robot, touching a limit
             over1 = (size.reshape(2 * n, -1).max(axis=1) > limits[:, 0]).tolist()
             j, run = _stretch([a or b for a, b in zip(over1[:n], over1[n:], strict=True)])

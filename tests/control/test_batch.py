@@ -169,7 +169,7 @@ def test_the_prediction_in_the_joints_layout_is_the_matrix_product(
     (rows, R·J, 3) array: bit for bit the row-major product it is read as."""
     z = data.draw(arrays(np.float64, (7, robots, 6, 3), elements=st.floats(-1e3, 1e3)))
     bank = JointBank(shape=(robots, 6, 3), track_iae=track_iae)
-    predict = bank._linear_maps(m).predict
-    want = predict @ z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, rows, R·J)
-    got = bank._predict(z, m)[: predict.shape[1]]  # (rows, R·J, 3)
+    maps = bank._linear_maps(m)
+    want = maps.predict @ z.reshape(7, -1, 3).transpose(2, 0, 1)  # (3 types, rows, R·J)
+    got = bank._predict(z, maps)[: maps.predict.shape[1]]  # (rows, R·J, 3)
     np.testing.assert_array_equal(got, want.transpose(1, 2, 0))
