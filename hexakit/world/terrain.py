@@ -35,6 +35,11 @@ Four kinds, each a small frozen dataclass:
 :func:`terrain_from_table` reads the table (the scenario loader calls it) and refuses a
 bad value in one line naming the key and what is allowed. :func:`slope_at` gives the
 ground's gradient, to read a terrain's steepness (the tests check the kinds with it).
+
+Each kind also says how low and how high its ground can be (``height_bounds()``, m): the
+world uses it to set aside, once, the obstacles that can never be ground to stand on
+over it. A terrain of one's own need not have it (the world then asks about every
+obstacle).
 """
 
 from __future__ import annotations
@@ -58,6 +63,10 @@ MAX_HEIGHTMAP_SAMPLES = 1_000_000
 """The most samples in one heightmap (a 1000 × 1000 grid)."""
 ROUGH_WAVES = 8
 """Plane waves summed by :class:`Rough`."""
+BILINEAR_SLACK = 1e-9
+"""How far (relative to the largest sample, at least 1 m) a heightmap's interpolated
+height may be taken to stray beyond its samples' range by rounding (it strays by a few
+ulp, ~1e-15): :meth:`Heightmap.height_bounds` is widened by it."""
 
 
 @runtime_checkable
@@ -80,6 +89,10 @@ class FlatGround:
         """Zeros of the broadcast shape of ``x`` and ``y`` (m)."""
         sx, sy = np.shape(x), np.shape(y)
         return np.zeros(sx if sx == sy else np.broadcast_shapes(sx, sy))
+
+    def height_bounds(self) -> tuple[float, float]:
+        """(lowest, highest) ground, m: (0, 0)."""
+        return (0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -132,6 +145,16 @@ class Heightmap:
         )
         return np.where(inside, z, 0.0)
 
+    def height_bounds(self) -> tuple[float, float]:
+        """(lowest, highest) m that :meth:`height_at` can return: the samples' range and 0
+        (outside the grid), widened by :data:`BILINEAR_SLACK` (relative) for the rounding of
+        the interpolation (its weights sum to 1 only to within a few ulp)."""
+        h = self.grid
+        lo = min(float(h.min()), 0.0) if h.size else 0.0
+        hi = max(float(h.max()), 0.0) if h.size else 0.0
+        slack = BILINEAR_SLACK * max(abs(lo), abs(hi), 1.0)
+        return (lo - slack, hi + slack)
+
 
 @dataclass(frozen=True)
 class Ramp:
@@ -153,6 +176,11 @@ class Ramp:
         xa, _ = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(y))
         s = np.clip((xa - self.x_start) / (self.x_end - self.x_start), 0.0, 1.0)
         return np.asarray(self.rise_m * s, dtype=np.float64)
+
+    def height_bounds(self) -> tuple[float, float]:
+        """(lowest, highest) ground, m: 0 and ``rise_m`` (``rise_m · s`` with 0 ≤ s ≤ 1
+        rounds to no more than ``|rise_m|``)."""
+        return (min(0.0, self.rise_m), max(0.0, self.rise_m))
 
 
 @dataclass(frozen=True)
@@ -183,6 +211,10 @@ class Rough:
         return np.asarray(
             self.amplitude_m * np.tanh(s / math.sqrt(ROUGH_WAVES / 2)), dtype=np.float64
         )
+
+    def height_bounds(self) -> tuple[float, float]:
+        """(lowest, highest) ground, m: ±``amplitude_m`` (|tanh| ≤ 1)."""
+        return (-abs(self.amplitude_m), abs(self.amplitude_m))
 
 
 def slope_at(terrain: Terrain, x: ArrayLike, y: ArrayLike, step_m: float = 0.005) -> FloatArray:

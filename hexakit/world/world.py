@@ -228,6 +228,8 @@ class World:
             self.obstacles + tuple(walls),
             tuple(range(len(self.obstacles))) + (ARENA_WALL,) * len(walls),
         )
+        self._standable_prisms = self._prisms
+        self._ground_terrain: Terrain | None = None  # the terrain it was chosen for
         self._blocking = np.ones(len(self.obstacles), dtype=bool)
         self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
         """Where :meth:`clearance` starts searching (m from the body centre): a hint only."""
@@ -349,12 +351,38 @@ class World:
         return np.array(self._blocking, dtype=bool)
 
     # ---------------------------------------------------------------- heights
+    @staticmethod
     def _standable(
-        self, pts: NDArray[np.intp], obs: NDArray[np.intp], ground: FloatArray
+        p: Prisms, pts: NDArray[np.intp], obs: NDArray[np.intp], ground: FloatArray
     ) -> NDArray[np.bool_]:
-        """Which (point, obstacle) pairs are ground to stand on, over terrain ``ground``."""
-        p = self._prisms
+        """Which (point, obstacle) pairs are ground to stand on, over terrain ``ground``
+        (``obs`` indexes the obstacles of ``p``)."""
         return (p.z_min[obs] <= ground[pts]) & (p.top[obs] - ground[pts] <= STANDABLE_MAX_M)
+
+    def _ground_prisms(self) -> Prisms:
+        """The obstacles that can be ground to stand on somewhere over :attr:`terrain` (as
+        :class:`Prisms`): what :meth:`ground_height` asks about.
+
+        When the terrain says how high its ground can be (``height_bounds()``: at most
+        g_hi), an obstacle with ``z_min > g_hi``, or with ``top − g_hi > STANDABLE_MAX_M``,
+        is never standable: at any ground g ≤ g_hi, ``z_min ≤ g`` fails, and so does
+        ``top − g ≤ STANDABLE_MAX_M`` (``top − g`` rounds to no less than ``top − g_hi``).
+        So the others answer every question exactly as all of them would; on flat ground
+        they are those with ``z_min ≤ 0`` and ``height ≤ STANDABLE_MAX_M``. A terrain
+        without bounds keeps them all. Chosen when first asked and again whenever
+        :attr:`terrain` is another object."""
+        if self.terrain is not self._ground_terrain:
+            bounds = getattr(self.terrain, "height_bounds", None)
+            p = self._prisms
+            if bounds is None:
+                self._standable_prisms = p
+            else:
+                g_hi = float(bounds()[1])
+                can = (p.z_min <= g_hi) & (p.top - g_hi <= STANDABLE_MAX_M)
+                kept = tuple(o for o, c in zip(self.obstacles, can.tolist(), strict=True) if c)
+                self._standable_prisms = p if len(kept) == len(p) else Prisms(kept)
+            self._ground_terrain = self.terrain
+        return self._standable_prisms
 
     def ground_height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """The height a foot stands on at (x, y): world frame, m in, world z in m out.
@@ -376,10 +404,12 @@ class World:
             z = np.zeros(len(x))
         else:
             z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
-        pts, obs = self._prisms.containing(x, y)
-        if len(pts):
-            ok = self._standable(pts, obs, z)
-            np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
+        ground = self._ground_prisms()
+        if len(ground):
+            pts, obs = ground.containing(x, y)
+            if len(pts):
+                ok = self._standable(ground, pts, obs, z)
+                np.maximum.at(z, pts[ok], ground.top[obs[ok]])
         return z
 
     def foot_blocked(self, points: ArrayLike) -> NDArray[np.bool_]:
@@ -403,7 +433,7 @@ class World:
             ground[uniq] = self.terrain.height_at(flat[uniq, 0], flat[uniq, 1])
             z = flat[pts, 2]
             p = self._prisms
-            inside = (p.z_min[obs] <= z) & (z < p.top[obs]) & ~self._standable(pts, obs, ground)
+            inside = (p.z_min[obs] <= z) & (z < p.top[obs]) & ~self._standable(p, pts, obs, ground)
             out[pts[inside]] = True
         return np.asarray(out.reshape(pa.shape[:-1]))
 

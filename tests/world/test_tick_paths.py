@@ -1,0 +1,132 @@
+"""The world's per-tick queries answer exactly as their definitions do (bit for bit): the
+ground under points asked of only the obstacles that can be ground, and the terrains'
+height bounds that choose them."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hexakit.geometry import phantomx
+from hexakit.world import Box, Circle, FlatGround, Heightmap, Polygon, Ramp, Rough, World
+from hexakit.world.obstacles import Obstacle
+from hexakit.world.terrain import Terrain
+from hexakit.world.world import STANDABLE_MAX_M
+
+ROBOT = phantomx()
+
+
+def _terrains() -> st.SearchStrategy[Terrain]:
+    heights = st.lists(
+        st.lists(st.floats(-0.05, 0.05), min_size=4, max_size=4), min_size=4, max_size=4
+    )
+    return st.one_of(
+        st.just(FlatGround()),
+        st.builds(Ramp, st.floats(-1.0, 0.0), st.floats(0.1, 1.0), st.floats(-0.1, 0.1)),
+        st.builds(Rough, st.floats(0.0, 0.04), st.floats(0.1, 1.0), st.integers(0, 5)),
+        st.builds(lambda h: Heightmap(0.4, (-0.6, -0.6), tuple(tuple(r) for r in h)), heights),
+    )
+
+
+def _obstacles() -> st.SearchStrategy[Obstacle]:
+    coord = st.floats(-1.0, 1.0)
+    size = st.floats(0.05, 0.8)
+    # tops and bottoms about the ground's range and the standable limit, exactly on it too
+    top = st.one_of(
+        st.floats(-0.05, 0.2), st.sampled_from([STANDABLE_MAX_M, 0.0, 0.02, 0.08, 0.13])
+    )
+    bottom = st.one_of(st.just(0.0), st.floats(-0.1, 0.1))
+
+    def box(x: float, y: float, w: float, d: float, yaw: float, h: float, z0: float) -> Obstacle:
+        return Box(x, y, w, d, yaw, h, min(z0, h))
+
+    def circle(x: float, y: float, r: float, h: float, z0: float) -> Obstacle:
+        return Circle(x, y, 0.5 * r, h, min(z0, h))
+
+    def triangle(x: float, y: float, r: float, h: float, z0: float) -> Obstacle:
+        pts = tuple((x + r * math.cos(a), y + r * math.sin(a)) for a in (0.0, 2.1, 4.2))
+        return Polygon(pts, h, min(z0, h))
+
+    return st.one_of(
+        st.builds(box, coord, coord, size, size, st.floats(-3.0, 3.0), top, bottom),
+        st.builds(circle, coord, coord, size, top, bottom),
+        st.builds(triangle, coord, coord, size, top, bottom),
+    )
+
+
+def _ground_by_definition(world: World, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The terrain raised to every standable obstacle holding the point, asking every
+    obstacle (the docstring of :meth:`World.ground_height`)."""
+    z = np.array(world.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
+    p = world._prisms
+    pts, obs = p.containing_reference(x, y)
+    ok = (p.z_min[obs] <= z[pts]) & (p.top[obs] - z[pts] <= STANDABLE_MAX_M)
+    np.maximum.at(z, pts[ok], p.top[obs[ok]])
+    return z
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    terrain=_terrains(),
+    obstacles=st.lists(_obstacles(), min_size=0, max_size=8),
+    points=st.lists(st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5)), max_size=50),
+)
+def test_the_ground_asks_only_what_can_be_ground_and_answers_the_same(
+    terrain: Terrain, obstacles: list[Obstacle], points: list[tuple[float, float]]
+) -> None:
+    world = World(ROBOT, tuple(obstacles), start=(5.0, 5.0, 0.0), terrain=terrain)
+    xy = np.array(points, dtype=np.float64).reshape(-1, 2)
+    x, y = xy[:, 0].copy(), xy[:, 1].copy()
+    want = _ground_by_definition(world, x, y)
+    got = world.ground_height(x, y)
+    assert got.shape == want.shape
+    assert np.array_equal(got, want)
+    # the obstacles set aside can never be ground there
+    kept = {id(o) for o in world._ground_prisms().obstacles}
+    for o in obstacles:
+        if id(o) not in kept:
+            hi = terrain.height_bounds()[1]  # type: ignore[attr-defined]
+            assert o.z_min > hi or o.height - hi > STANDABLE_MAX_M
+
+
+def test_a_terrain_replaced_chooses_the_ground_obstacles_again() -> None:
+    rock = Box(1.5, 0.0, 0.04, 0.04, 0.0, 0.12)  # 12 cm: ground only on a 10 cm ramp
+    world = World(ROBOT, (rock,))
+    assert world.ground_height(1.5, 0.0) == 0.0
+    world.terrain = Ramp(1.0, 2.0, 0.2)
+    assert world.ground_height(1.5, 0.0) == 0.12
+
+
+def test_on_flat_ground_only_low_obstacles_standing_on_it_are_asked() -> None:
+    low = Box(1.0, 0.0, 0.1, 1.0, 0.0, 0.02)
+    world = World(ROBOT, (low, Box(2.0, 0.0, 0.1, 1.0, 0.0, 0.3), Box(3, 0, 1, 1, 0, 0.02, 0.01)))
+    assert world._ground_prisms().obstacles == (low,)
+
+
+class _Custom:
+    """A terrain of one's own, without height bounds."""
+
+    kind = "custom"
+
+    def height_at(self, x: object, y: object) -> np.ndarray:
+        return np.asarray(0.1 * np.asarray(x, dtype=np.float64))
+
+
+def test_a_terrain_without_bounds_asks_every_obstacle() -> None:
+    rock = Box(1.0, 0.0, 0.1, 0.1, 0.0, 0.12)
+    world = World(ROBOT, (rock,), terrain=_Custom())
+    assert world._ground_prisms() is world._prisms
+    assert world.ground_height(1.0, 0.0) == 0.12
+
+
+@settings(max_examples=100, deadline=None)
+@given(terrain=_terrains(), seed=st.integers(0, 1000))
+def test_every_height_lies_within_the_terrains_bounds(terrain: Terrain, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    x, y = rng.uniform(-2.0, 2.0, (2, 2000))
+    z = np.asarray(terrain.height_at(x, y))
+    lo, hi = terrain.height_bounds()  # type: ignore[attr-defined]
+    assert lo <= z.min() and z.max() <= hi
