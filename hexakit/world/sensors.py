@@ -97,7 +97,7 @@ from numpy.typing import NDArray
 
 from hexakit.errors import InputError
 from hexakit.geometry import HexapodGeometry
-from hexakit.world.world import GROUND, NOTHING, World
+from hexakit.world.world import GROUND, NOTHING, RayHits, World, check_tilt
 
 FloatArray = NDArray[np.float64]
 
@@ -383,6 +383,12 @@ class BodyRays(NamedTuple):
     """``(n,)`` range, m."""
     owner: NDArray[np.intp]
     """``(n,)`` the index of the mount each ray belongs to (rays of a mount are together)."""
+    mount: FloatArray
+    """``(3, n)`` the mounts as points of the body plane, rows x, y, 0 (m, body frame):
+    what :func:`world_rays` turns by the body's roll and pitch."""
+    unit: FloatArray
+    """``(3, n)`` each ray's unit direction, body frame: rows cos(tilt)·cos(yaw + offset),
+    cos(tilt)·sin(yaw + offset), −sin(tilt) (tilt positive down)."""
 
 
 def body_rays(mounts: tuple[SensorMount, ...], centre_only: bool = False) -> BodyRays:
@@ -395,8 +401,12 @@ def body_rays(mounts: tuple[SensorMount, ...], centre_only: bool = False) -> Bod
             off = 0.0 if n == 1 else m.beam_width * (k / (n - 1) - 0.5)
             rows.append((m.x, m.y, m.height, m.yaw, off, m.tilt, m.range_m, i))
     t = np.array(rows, dtype=np.float64).reshape(-1, 8)
-    c = [t[:, j].copy() for j in range(7)]
-    return BodyRays(c[0], c[1], c[2], c[3], c[4], c[5], c[6], t[:, 7].astype(np.intp))
+    x, y, height, yaw, offset, tilt, length = (t[:, j].copy() for j in range(7))
+    mount = np.stack([x, y, np.zeros(len(x))])
+    a = yaw + offset
+    unit = np.stack([np.cos(tilt) * np.cos(a), np.cos(tilt) * np.sin(a), -np.sin(tilt)])
+    owner = t[:, 7].astype(np.intp)
+    return BodyRays(x, y, height, yaw, offset, tilt, length, owner, mount, unit)
 
 
 def world_rays(
@@ -418,20 +428,20 @@ def world_rays(
     x0, y0, yaw0 = pose
     c0, s0 = math.cos(yaw0), math.sin(yaw0)
     if roll == 0.0 and pitch == 0.0:
-        mx, my, mz = body.x, body.y, np.zeros(len(body.x))
+        mx, my, mz = body.mount
         bearing = yaw0 + body.yaw + body.offset
         tilt = body.tilt
     else:
         cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
         rot = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
-        mx, my, mz = rot @ np.stack([body.x, body.y, np.zeros(len(body.x))])
-        a, t = body.yaw + body.offset, body.tilt
-        u = rot @ np.stack([np.cos(t) * np.cos(a), np.cos(t) * np.sin(a), -np.sin(t)])
+        mx, my, mz = rot @ body.mount
+        u = rot @ body.unit
         bearing = yaw0 + np.arctan2(u[1], u[0])
-        tilt = np.arcsin(np.clip(-u[2], -1.0, 1.0))
-    start = np.column_stack(
-        [x0 + c0 * mx - s0 * my, y0 + s0 * mx + c0 * my, base_z + body.height + mz]
-    )
+        tilt = np.arcsin(np.minimum(np.maximum(-u[2], -1.0), 1.0))  # |sin| <= 1 despite rounding
+    start = np.empty((len(mx), 3))
+    start[:, 0] = x0 + c0 * mx - s0 * my
+    start[:, 1] = y0 + s0 * mx + c0 * my
+    start[:, 2] = base_z + body.height + mz
     return BeamRays(start, np.asarray(bearing), np.asarray(tilt), body.length, body.owner)
 
 
@@ -492,24 +502,35 @@ class ProximitySensors:
             body's by millimetres, which is neglected): a body pitched up a ramp looks
             along it.
         """
-        x0, y0, yaw0 = world.pose
-        base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
-        rays = world_rays(self._body_rays, (x0, y0, yaw0), base, roll, pitch)
-        hits = world.raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
+        hits = self._cast(world, height_offset_m, roll, pitch)
         out = []
         dist, what, point = hits.distance.tolist(), hits.obstacle.tolist(), hits.point.tolist()
         for m, rows in zip(self.mounts, self._slices, strict=True):
             j = min(range(rows.start, rows.stop), key=dist.__getitem__)  # the first nearest
+            d = self._distance(m, dist[j])
             if what[j] == NOTHING:
-                reading = ProximityReading(m.range_m, math.nan, math.nan, NOTHING)
+                out.append(ProximityReading(d, math.nan, math.nan, NOTHING))
             else:
                 x, y, z = point[j]
-                reading = ProximityReading(min(dist[j], m.range_m), x, y, what[j], z)
-            if m.noise_std_m > 0 and self.rng is not None:
-                noisy = reading.distance + self.rng.normal(0.0, m.noise_std_m)
-                reading = reading._replace(distance=float(min(max(noisy, 0.0), m.range_m)))
-            out.append(reading)
+                out.append(ProximityReading(d, x, y, what[j], z))
         return out
+
+    def _cast(self, world: World, height_offset_m: float, roll: float, pitch: float) -> RayHits:
+        """Every ray of the mounts cast in ``world`` (arguments: see :meth:`read`)."""
+        x0, y0, yaw0 = world.pose
+        base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
+        rays = world_rays(self._body_rays, (x0, y0, yaw0), base, roll, pitch)
+        check_tilt(rays.tilt)  # (a beam turned past the vertical by the body's attitude)
+        return world._raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
+
+    def _distance(self, m: SensorMount, nearest_m: float) -> float:
+        """Sensor ``m``'s reading (m) when its nearest ray reads ``nearest_m`` (a ray that
+        meets nothing reads its length, the range): at most the range, with the noise."""
+        d = min(nearest_m, m.range_m)
+        if m.noise_std_m > 0 and self.rng is not None:
+            noisy = d + self.rng.normal(0.0, m.noise_std_m)
+            d = float(min(max(noisy, 0.0), m.range_m))
+        return d
 
     def distances(
         self,
@@ -518,5 +539,8 @@ class ProximitySensors:
         roll: float = 0.0,
         pitch: float = 0.0,
     ) -> FloatArray:
-        """The readings' distances as an array ``(n_sensors,)``, metres (see :meth:`read`)."""
-        return np.array([r.distance for r in self.read(world, height_offset_m, roll, pitch)])
+        """The readings' distances as an array ``(n_sensors,)``, metres (see :meth:`read`;
+        the same numbers, without the rest of the readings)."""
+        dist = self._cast(world, height_offset_m, roll, pitch).distance.tolist()
+        pairs = zip(self.mounts, self._slices, strict=True)
+        return np.array([self._distance(m, min(dist[rows])) for m, rows in pairs])

@@ -525,8 +525,7 @@ class World:
         start = np.asarray(start, dtype=np.float64).reshape(-1, 3)
         n = len(start)
         bearing, tilt, length = (_per_ray(v, n) for v in (bearing, tilt, length))
-        if not (np.abs(tilt) < 0.5 * math.pi).all():
-            raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
+        check_tilt(tilt)
         return self._raycast_many(start, bearing, tilt, length)
 
     def _raycast_many(
@@ -720,6 +719,14 @@ _OBSTACLE_FILTER = {
     False: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY),
 }
 """An obstacle shape's filter while it overlaps the robot's band (True) and while not."""
+
+
+def check_tilt(tilt: FloatArray) -> None:
+    """Refuse rays not within ±90° of level (``tilt`` ``(n,)``, rad, positive down; NaN
+    refused too): what :meth:`World.raycast_many` checks, for callers of
+    :meth:`World._raycast_many` that made their rays themselves (the sensors)."""
+    if not (np.abs(tilt) < 0.5 * math.pi).all():
+        raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
 
 
 def _per_ray(values: ArrayLike, n: int) -> FloatArray:
