@@ -372,6 +372,11 @@ class Prisms:
         self.edges = np.roll(self.verts, -1, axis=1) - self.verts
         # Outward normal of each edge (counter-clockwise outlines), for the rays.
         self.normals = np.stack([self.edges[..., 1], -self.edges[..., 0]], axis=-1)
+        # The rays' view of the same: ``(v, k)``, one row per vertex (edge), x and y apart.
+        self.vertex_x, self.vertex_y = (self.verts[..., i].T.copy() for i in (0, 1))
+        self.normal_x, self.normal_y = (self.normals[..., i].T.copy() for i in (0, 1))
+        self.radius_sq = self.circle[:, 2] ** 2
+        """The circles' radii squared (m²)."""
         lo = np.where(
             self.is_circle[:, None], self.circle[:, :2] - self.circle[:, 2:], self.verts.min(1)
         )
@@ -454,7 +459,7 @@ class Prisms:
         x_lo, y_lo = float(fmin(lo[:, 0])), float(fmin(lo[:, 1]))
         x_hi, y_hi = float(fmax(hi[:, 0])), float(fmax(hi[:, 1]))
         near = self.grid.meeting((x_lo, y_lo), (x_hi, y_hi))
-        b = self.bbox[near]
+        b = self.bbox.take(near, axis=0)
         meet = (
             (lo[:, None, 0] <= b[:, 2])
             & (hi[:, None, 0] >= b[:, 0])
@@ -462,7 +467,7 @@ class Prisms:
             & (hi[:, None, 1] >= b[:, 1])
         )
         r, j = np.nonzero(meet)
-        return self._spans(r, near[j], origin, direction, length)
+        return self._spans(r, near.take(j), origin, direction, length)
 
     def ray_spans_reference(
         self, origin: FloatArray, direction: FloatArray, length: FloatArray
@@ -504,40 +509,41 @@ class Prisms:
     ) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
         """The pairs (ray r, obstacle k), whose bounding boxes meet, that really cross:
         polygons by Cyrus–Beck clipping against each edge, circles by the quadratic;
-        returns (r, k, t_in, t_out) of those kept (``o``, ``d``, ``L``: see :meth:`ray_spans`)."""
-        ro, rd = o[r], d[r]
-        circ = self.is_circle[k]
-        any_circle = bool(circ.any())
-        if any_circle:  # circles: |ro + t·rd − c|² = R²
-            c = self.circle[k]
-            oc = ro - c[:, :2]
-            # (the dot products written out: the same sums as np.sum, fewer calls)
-            half_b = oc[:, 0] * rd[:, 0] + oc[:, 1] * rd[:, 1]
-            disc = half_b**2 - ((oc[:, 0] * oc[:, 0] + oc[:, 1] * oc[:, 1]) - c[:, 2] ** 2)
+        returns (r, k, t_in, t_out) of those kept (``o``, ``d``, ``L``: see :meth:`ray_spans`).
+
+        (Written for the few dozen pairs of a reading: gathers by ``take``, the edges as
+        rows ``(v, pairs)`` so that a reduction over them is one pass down the rows.)"""
+        ox, oy = o[:, 0].take(r), o[:, 1].take(r)
+        dx, dy = d[:, 0].take(r), d[:, 1].take(r)
+        circ = self.is_circle.take(k)
+        circles = int(np.count_nonzero(circ))
+        if circles:  # circles: |o + t·d − c|² = R²
+            ocx, ocy = ox - self.circle[:, 0].take(k), oy - self.circle[:, 1].take(k)
+            half_b = ocx * dx + ocy * dy
+            disc = half_b**2 - ((ocx * ocx + ocy * ocy) - self.radius_sq.take(k))
             root = np.sqrt(np.maximum(disc, 0.0))
-            c_in = np.where(disc >= 0, -half_b - root, np.inf)
-            c_out = np.where(disc >= 0, -half_b + root, -np.inf)
-            if circ.all():
-                t_in, t_out = c_in, c_out
-        if not any_circle or not circ.all():
+            real, minus_b = disc >= 0, -half_b
+            c_in = np.where(real, minus_b - root, np.inf)
+            c_out = np.where(real, minus_b + root, -np.inf)
+            t_in, t_out = c_in, c_out
+        if circles < len(k) or not circles:  # (no pair at all: empty arrays, this way)
             # polygons: outward normal n of each edge; inside where n·(p − a) ≤ 0, i.e.
             # t·(n·d) ≤ n·(a − o).
-            a, n = self.verts[k], self.normals[k]
-            nx, ny = n[..., 0], n[..., 1]
-            num = nx * (a[..., 0] - ro[:, None, 0]) + ny * (a[..., 1] - ro[:, None, 1])
-            den = nx * rd[:, None, 0] + ny * rd[:, None, 1]
+            nx, ny = self.normal_x.take(k, axis=1), self.normal_y.take(k, axis=1)
+            num = nx * (self.vertex_x.take(k, axis=1) - ox) + ny * (
+                self.vertex_y.take(k, axis=1) - oy
+            )
+            den = nx * dx + ny * dy
             with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
                 ratio = num / den  # ±inf, NaN where den is 0 or tiny: masked below
-            entering = den < 0
-            leaving = den > 0
-            p_in = np.where(entering, ratio, -np.inf).max(axis=1)
-            p_out = np.where(leaving, ratio, np.inf).min(axis=1)
-            parallel_out = ((den == 0) & (num < 0)).any(axis=1)
+            p_in = np.where(den < 0, ratio, -np.inf).max(axis=0)  # the edges it enters by
+            p_out = np.where(den > 0, ratio, np.inf).min(axis=0)  # those it leaves by
+            parallel_out = ((den == 0) & (num < 0)).any(axis=0)
             p_in = np.where(parallel_out, np.inf, p_in)
-            if any_circle:
+            if circles:
                 t_in = np.where(circ, c_in, p_in)
                 t_out = np.where(circ, c_out, p_out)
             else:
                 t_in, t_out = p_in, p_out
-        keep = (t_in <= t_out) & (t_out >= 0.0) & (t_in <= L[r])
+        keep = (t_in <= t_out) & (t_out >= 0.0) & (t_in <= L.take(r))
         return r[keep], k[keep], t_in[keep], t_out[keep]

@@ -578,8 +578,10 @@ class World:
         xy = start[:, :2] + direction * t[:, None]
         if hit_xy is not None:
             xy = np.where(np.isnan(hit_xy), xy, hit_xy)
-        point = np.where(met[:, None], np.column_stack([xy, z0 - t * slope]), np.nan)
-        return RayHits(distance, point, what)
+        point = np.empty((n, 3))
+        point[:, :2] = xy
+        point[:, 2] = z0 - t * slope
+        return RayHits(distance, np.where(met[:, None], point, np.nan), what)
 
     def _nearest_crossing(
         self,
@@ -601,9 +603,9 @@ class World:
         two within [0, reach]. The nearest per ray is written into ``best`` (m, horizontal)
         and ``what`` (the obstacle's label) where it is nearer than what they hold."""
         p = self._ray_prisms
-        zr, sl = z0[r], slope[r]
-        top, bottom = p.top[k], p.z_min[k]
-        lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
+        zr, sl = z0.take(r), slope.take(r)
+        top, bottom = p.top.take(k), p.z_min.take(k)
+        lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach.take(r))
         flat = sl == 0.0
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t_top = (zr - top) / sl  # where the ray's height is the top
@@ -620,11 +622,13 @@ class World:
             hit = lo <= np.minimum(hi, np.maximum(t_top, t_bottom))
         r, k, lo = r[hit], k[hit], lo[hit]
         order = np.lexsort((lo, r))  # by ray, nearest first
-        r, k, lo = r[order], k[order], lo[order]
-        first = np.ones(len(r), dtype=bool)
-        first[1:] = r[1:] != r[:-1]
-        best[r[first]] = lo[first]
-        what[r[first]] = p.labels[k[first]]
+        r, k, lo = r.take(order), k.take(order), lo.take(order)
+        first = np.empty(len(r), dtype=bool)  # the nearest of each ray
+        first[:1] = True
+        np.not_equal(r[1:], r[:-1], out=first[1:])
+        rays = r[first]
+        best[rays] = lo[first]
+        what[rays] = p.labels.take(k[first])
 
     def _level_rays(
         self,

@@ -1,6 +1,7 @@
 """The world's per-tick queries answer exactly as their definitions do (bit for bit): the
 ground under points asked of only the obstacles that can be ground, and the terrains'
-height bounds that choose them."""
+height bounds that choose them; the rays' spans laid out for speed against the plain
+equations; the sensors' distances against their full readings."""
 
 from __future__ import annotations
 
@@ -11,10 +12,18 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hexakit.geometry import phantomx
-from hexakit.world import Box, Circle, FlatGround, Heightmap, Polygon, Ramp, Rough, World
-from hexakit.world.obstacles import Obstacle
+from hexakit.world import Arena, Box, Circle, FlatGround, Heightmap, Polygon, Ramp, Rough, World
+from hexakit.world.obstacles import Obstacle, Prisms
+from hexakit.world.sensors import (
+    ProximitySensors,
+    body_rays,
+    front_extras,
+    paper_layout,
+    side_extras,
+)
 from hexakit.world.terrain import Terrain
 from hexakit.world.world import STANDABLE_MAX_M
+from tests.world.test_index import fields, ray_arrays, rays
 
 ROBOT = phantomx()
 
@@ -130,3 +139,101 @@ def test_every_height_lies_within_the_terrains_bounds(terrain: Terrain, seed: in
     z = np.asarray(terrain.height_at(x, y))
     lo, hi = terrain.height_bounds()  # type: ignore[attr-defined]
     assert lo <= z.min() and z.max() <= hi
+
+
+# ------------------------------------------------------------------------- the rays
+def _spans_plain(
+    p: Prisms, r: np.ndarray, k: np.ndarray, o: np.ndarray, d: np.ndarray, L: np.ndarray
+) -> tuple[np.ndarray, ...]:
+    """:meth:`Prisms._spans` written plainly, one (pair, edge) row each (how it read before
+    it was laid out for speed): the same equations, in the same order."""
+    ro, rd = o[r], d[r]
+    circ = p.is_circle[k]
+    c = p.circle[k]
+    oc = ro - c[:, :2]
+    half_b = oc[:, 0] * rd[:, 0] + oc[:, 1] * rd[:, 1]
+    disc = half_b**2 - ((oc[:, 0] * oc[:, 0] + oc[:, 1] * oc[:, 1]) - c[:, 2] ** 2)
+    root = np.sqrt(np.maximum(disc, 0.0))
+    c_in = np.where(disc >= 0, -half_b - root, np.inf)
+    c_out = np.where(disc >= 0, -half_b + root, -np.inf)
+    a, n = p.verts[k], p.normals[k]
+    nx, ny = n[..., 0], n[..., 1]
+    num = nx * (a[..., 0] - ro[:, None, 0]) + ny * (a[..., 1] - ro[:, None, 1])
+    den = nx * rd[:, None, 0] + ny * rd[:, None, 1]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ratio = num / den
+    p_in = np.where(den < 0, ratio, -np.inf).max(axis=1)
+    p_out = np.where(den > 0, ratio, np.inf).min(axis=1)
+    p_in = np.where(((den == 0) & (num < 0)).any(axis=1), np.inf, p_in)
+    t_in, t_out = np.where(circ, c_in, p_in), np.where(circ, c_out, p_out)
+    keep = (t_in <= t_out) & (t_out >= 0.0) & (t_in <= L[r])
+    return r[keep], k[keep], t_in[keep], t_out[keep]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.data(), fields, rays)
+def test_the_spans_are_those_of_the_plain_equations(
+    data: st.DataObject, field: tuple[Obstacle, ...], drawn: list
+) -> None:
+    prisms = Prisms(field)
+    origin, direction, length = ray_arrays(field, drawn, data)
+    end = origin + direction * length[:, None]
+    lo, hi = np.minimum(origin, end), np.maximum(origin, end)
+    b = prisms.bbox
+    near = (
+        (lo[:, None, 0] <= b[:, 2])
+        & (hi[:, None, 0] >= b[:, 0])
+        & (lo[:, None, 1] <= b[:, 3])
+        & (hi[:, None, 1] >= b[:, 1])
+    )
+    r, k = np.nonzero(near)
+    got = prisms._spans(r, k, origin, direction, length)
+    want = _spans_plain(prisms, r, k, origin, direction, length)
+    for g, w in zip(got, want, strict=True):
+        assert np.array_equal(g, w)
+
+
+def _scene(seed: int) -> tuple[World, ProximitySensors, ProximitySensors]:
+    rng = np.random.default_rng(seed)
+    obstacles = tuple(
+        Box(float(x), float(y), 0.3, 0.2, float(a), float(h), float(z0))
+        for (x, y), a, h, z0 in zip(
+            rng.uniform(-1.5, 1.5, (12, 2)),
+            rng.uniform(-3, 3, 12),
+            rng.uniform(0.03, 0.4, 12),
+            rng.choice([0.0, 0.0, 0.13], 12),
+            strict=True,
+        )
+    ) + (Circle(0.8, 0.9, 0.2, 0.3),)
+    world = World(ROBOT, obstacles, arena=Arena(-2.0, 2.0, -2.0, 2.0))
+    layout = paper_layout(ROBOT, beam_width=0.8, rays=5, noise_std_m=0.01, front_rays=9)
+    mounts = layout + front_extras(ROBOT, noise_std_m=0.01) + side_extras(layout)
+    a, b = (ProximitySensors(mounts, np.random.default_rng(seed)) for _ in range(2))
+    return world, a, b
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 50),
+    pose=st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5), st.floats(-math.pi, math.pi)),
+    attitude=st.tuples(st.floats(-0.03, 0.03), st.floats(-0.2, 0.2), st.floats(-0.1, 0.1)),
+)
+def test_distances_are_the_readings_distances(
+    seed: int, pose: tuple[float, float, float], attitude: tuple[float, float, float]
+) -> None:
+    world, a, b = _scene(seed)
+    world.body.position = pose[:2]
+    world.body.angle = pose[2]
+    offset, roll, pitch = attitude
+    for level in (True, False):
+        args = (0.0, 0.0, 0.0) if level else (offset, roll, pitch)
+        want = np.array([r.distance for r in a.read(world, *args)])
+        assert np.array_equal(b.distances(world, *args), want)
+
+
+def test_the_tabulated_body_rays_are_the_mounts_and_directions() -> None:
+    body = body_rays(front_extras(ROBOT))
+    assert np.array_equal(body.mount, np.stack([body.x, body.y, np.zeros(len(body.x))]))
+    a, t = body.yaw + body.offset, body.tilt
+    unit = np.stack([np.cos(t) * np.cos(a), np.cos(t) * np.sin(a), -np.sin(t)])
+    assert np.array_equal(body.unit, unit)
