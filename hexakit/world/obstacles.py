@@ -254,6 +254,8 @@ class BoxGrid:
                 if bx0 <= px <= bx1 and by0 <= py <= by1:
                     pts.append(i)
                     boxes.append(j)
+        if not pts:  # (the usual answer: np.empty is cheaper than np.array of a list)
+            return np.empty(0, np.intp), np.empty(0, np.intp)
         return np.array(pts, dtype=np.intp), np.array(boxes, dtype=np.intp)
 
     def _holding_array(

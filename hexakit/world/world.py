@@ -290,8 +290,8 @@ class World:
     @property
     def pose(self) -> tuple[float, float, float]:
         """Body (x, y, yaw) in the world: metres, metres, radians."""
-        p = self.body.position
-        return (float(p.x), float(p.y), float(self.body.angle))
+        x, y = self.body.position  # (pymunk gives Python floats)
+        return (x, y, self.body.angle)
 
     @property
     def velocity(self) -> tuple[float, float, float]:
@@ -396,6 +396,8 @@ class World:
         xa, ya = np.asarray(x, np.float64), np.asarray(y, np.float64)
         if xa.shape != ya.shape:
             xa, ya = np.broadcast_arrays(xa, ya)
+        if xa.ndim == 1:  # (the gait's and the contact's points: no reshaping)
+            return self._ground_height(xa, ya)
         return self._ground_height(xa.reshape(-1), ya.reshape(-1)).reshape(xa.shape)
 
     def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
