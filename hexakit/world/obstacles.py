@@ -374,9 +374,11 @@ class Prisms:
         self.edges = np.roll(self.verts, -1, axis=1) - self.verts
         # Outward normal of each edge (counter-clockwise outlines), for the rays.
         self.normals = np.stack([self.edges[..., 1], -self.edges[..., 0]], axis=-1)
-        # The rays' view of the same: ``(v, k)``, one row per vertex (edge), x and y apart.
+        # The same as rows ``(v, k)``, one per vertex (edge), x and y apart: what the
+        # queries gather.
         self.vertex_x, self.vertex_y = (self.verts[..., i].T.copy() for i in (0, 1))
         self.normal_x, self.normal_y = (self.normals[..., i].T.copy() for i in (0, 1))
+        self.edge_x, self.edge_y = (self.edges[..., i].T.copy() for i in (0, 1))
         self.radius_sq = self.circle[:, 2] ** 2
         """The circles' radii squared (m²)."""
         lo = np.where(
@@ -427,12 +429,19 @@ class Prisms:
         """The pairs (p, o), whose point (qx, qy) (m) is in the footprint's bounding box,
         that are in the footprint: within the circle (distance ≤ radius), or on the inner
         side of every edge of the polygon (cross product ≥ 0, counter-clockwise)."""
-        c = self.circle[o]
-        in_circle = np.hypot(qx - c[:, 0], qy - c[:, 1]) <= c[:, 2]
-        a, e = self.verts[o], self.edges[o]
-        cross = e[..., 0] * (qy[:, None] - a[..., 1]) - e[..., 1] * (qx[:, None] - a[..., 0])
-        in_poly = (cross >= 0.0).all(axis=1)
-        keep = np.where(self.is_circle[o], in_circle, in_poly)
+        circ = self.is_circle.take(o)
+        circles = int(np.count_nonzero(circ))
+        if circles:
+            cx, cy, radius = (self.circle[:, i].take(o) for i in (0, 1, 2))
+            keep = in_circle = np.hypot(qx - cx, qy - cy) <= radius
+        if circles < len(o) or not circles:  # (edges as rows (v, pairs), as for the rays)
+            ex, ey = self.edge_x.take(o, axis=1), self.edge_y.take(o, axis=1)
+            cross = ex * (qy - self.vertex_y.take(o, axis=1)) - ey * (
+                qx - self.vertex_x.take(o, axis=1)
+            )
+            keep = in_poly = (cross >= 0.0).all(axis=0)
+            if circles:
+                keep = np.where(circ, in_circle, in_poly)
         return p[keep], o[keep]
 
     # -------------------------------------------------------------------- rays

@@ -1,7 +1,7 @@
 """The world's per-tick queries answer exactly as their definitions do (bit for bit): the
 ground under points asked of only the obstacles that can be ground, and the terrains'
-height bounds that choose them; the rays' spans laid out for speed against the plain
-equations; the sensors' distances against their full readings."""
+height bounds that choose them; the rays' spans and the footprints' tests laid out for speed
+against the plain equations; the sensors' distances against their full readings."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from hexakit.geometry import phantomx
 from hexakit.world import Arena, Box, Circle, FlatGround, Heightmap, Polygon, Ramp, Rough, World
-from hexakit.world.obstacles import Obstacle, Prisms
+from hexakit.world.obstacles import Obstacle, Prisms, boxes_holding
 from hexakit.world.sensors import (
     ProximitySensors,
     body_rays,
@@ -23,7 +23,7 @@ from hexakit.world.sensors import (
 )
 from hexakit.world.terrain import Terrain
 from hexakit.world.world import STANDABLE_MAX_M
-from tests.world.test_index import fields, ray_arrays, rays
+from tests.world.test_index import fields, probe_points, ray_arrays, rays
 
 ROBOT = phantomx()
 
@@ -237,3 +237,31 @@ def test_the_tabulated_body_rays_are_the_mounts_and_directions() -> None:
     a, t = body.yaw + body.offset, body.tilt
     unit = np.stack([np.cos(t) * np.cos(a), np.cos(t) * np.sin(a), -np.sin(t)])
     assert np.array_equal(body.unit, unit)
+
+
+# ----------------------------------------------------------------------- the points
+def _holding_plain(
+    p: Prisms, pts: np.ndarray, o: np.ndarray, qx: np.ndarray, qy: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """:meth:`Prisms._holding` written plainly, one (pair, edge) row each."""
+    c = p.circle[o]
+    in_circle = np.hypot(qx - c[:, 0], qy - c[:, 1]) <= c[:, 2]
+    a, e = p.verts[o], p.edges[o]
+    cross = e[..., 0] * (qy[:, None] - a[..., 1]) - e[..., 1] * (qx[:, None] - a[..., 0])
+    keep = np.where(p.is_circle[o], in_circle, (cross >= 0.0).all(axis=1))
+    return pts[keep], o[keep]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.data(), fields)
+def test_the_footprints_hold_what_the_plain_equations_say(
+    data: st.DataObject, field: tuple[Obstacle, ...]
+) -> None:
+    prisms = Prisms(field)
+    xy = probe_points(data.draw, field, 40)
+    x, y = xy[:, 0].copy(), xy[:, 1].copy()
+    pts, o = boxes_holding(prisms.bbox, x, y)
+    got = prisms._holding(pts, o, x[pts], y[pts])
+    want = _holding_plain(prisms, pts, o, x[pts], y[pts])
+    for g, w in zip(got, want, strict=True):
+        assert np.array_equal(g, w)
