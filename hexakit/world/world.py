@@ -28,7 +28,8 @@ ground, the datum of the terrain and of every obstacle's ``z_min`` and ``height`
   footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries, and look
   only at the obstacles near the points (a grid of their bounding boxes,
   :class:`~hexakit.world.obstacles.BoxGrid`), so their cost does not grow with the
-  number of obstacles in the scene.
+  number of obstacles in the scene; the ground only at those that can be ground at all
+  over the terrain (in most scenes none or a few).
 - **The body** occupies a band of heights, world z (:meth:`World.set_robot_band`: the
   body box and the upper legs, as the kinematics put them). Each obstacle's pymunk shape
   carries the category bit :data:`BLOCKING_CATEGORY` while its z-range [z_min, height]
@@ -391,7 +392,8 @@ class World:
         footprint holds the point: one whose bottom is at or below the terrain there
         (nothing to get under) and whose top is at most :data:`STANDABLE_MAX_M` above it.
         On flat ground: ``z_min == 0`` and ``height <= STANDABLE_MAX_M``. ``x`` and ``y``
-        broadcast; the result has their shape.
+        broadcast; the result has their shape. Only the obstacles that can be standable
+        somewhere over the terrain are asked (:meth:`_ground_prisms`): the same answer.
         """
         xa, ya = np.asarray(x, np.float64), np.asarray(y, np.float64)
         if xa.shape != ya.shape:
