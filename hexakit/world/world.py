@@ -28,7 +28,8 @@ ground, the datum of the terrain and of every obstacle's ``z_min`` and ``height`
   footprints (:class:`~hexakit.world.obstacles.Prisms`), not pymunk queries, and look
   only at the obstacles near the points (a grid of their bounding boxes,
   :class:`~hexakit.world.obstacles.BoxGrid`), so their cost does not grow with the
-  number of obstacles in the scene.
+  number of obstacles in the scene; the ground only at those that can be ground at all
+  over the terrain (in most scenes none or a few).
 - **The body** occupies a band of heights, world z (:meth:`World.set_robot_band`: the
   body box and the upper legs, as the kinematics put them). Each obstacle's pymunk shape
   carries the category bit :data:`BLOCKING_CATEGORY` while its z-range [z_min, height]
@@ -228,6 +229,8 @@ class World:
             self.obstacles + tuple(walls),
             tuple(range(len(self.obstacles))) + (ARENA_WALL,) * len(walls),
         )
+        self._standable_prisms = self._prisms
+        self._ground_terrain: Terrain | None = None  # the terrain it was chosen for
         self._blocking = np.ones(len(self.obstacles), dtype=bool)
         self._clearance_search_m = CLEARANCE_FIRST_M + self.radius
         """Where :meth:`clearance` starts searching (m from the body centre): a hint only."""
@@ -288,8 +291,8 @@ class World:
     @property
     def pose(self) -> tuple[float, float, float]:
         """Body (x, y, yaw) in the world: metres, metres, radians."""
-        p = self.body.position
-        return (float(p.x), float(p.y), float(self.body.angle))
+        x, y = self.body.position  # (pymunk gives Python floats)
+        return (x, y, self.body.angle)
 
     @property
     def velocity(self) -> tuple[float, float, float]:
@@ -349,12 +352,38 @@ class World:
         return np.array(self._blocking, dtype=bool)
 
     # ---------------------------------------------------------------- heights
+    @staticmethod
     def _standable(
-        self, pts: NDArray[np.intp], obs: NDArray[np.intp], ground: FloatArray
+        p: Prisms, pts: NDArray[np.intp], obs: NDArray[np.intp], ground: FloatArray
     ) -> NDArray[np.bool_]:
-        """Which (point, obstacle) pairs are ground to stand on, over terrain ``ground``."""
-        p = self._prisms
+        """Which (point, obstacle) pairs are ground to stand on, over terrain ``ground``
+        (``obs`` indexes the obstacles of ``p``)."""
         return (p.z_min[obs] <= ground[pts]) & (p.top[obs] - ground[pts] <= STANDABLE_MAX_M)
+
+    def _ground_prisms(self) -> Prisms:
+        """The obstacles that can be ground to stand on somewhere over :attr:`terrain` (as
+        :class:`Prisms`): what :meth:`ground_height` asks about.
+
+        When the terrain says how high its ground can be (``height_bounds()``: at most
+        g_hi), an obstacle with ``z_min > g_hi``, or with ``top − g_hi > STANDABLE_MAX_M``,
+        is never standable: at any ground g ≤ g_hi, ``z_min ≤ g`` fails, and so does
+        ``top − g ≤ STANDABLE_MAX_M`` (``top − g`` rounds to no less than ``top − g_hi``).
+        So the others answer every question exactly as all of them would; on flat ground
+        they are those with ``z_min ≤ 0`` and ``height ≤ STANDABLE_MAX_M``. A terrain
+        without bounds keeps them all. Chosen when first asked and again whenever
+        :attr:`terrain` is another object."""
+        if self.terrain is not self._ground_terrain:
+            bounds = getattr(self.terrain, "height_bounds", None)
+            p = self._prisms
+            if bounds is None:
+                self._standable_prisms = p
+            else:
+                g_hi = float(bounds()[1])
+                can = (p.z_min <= g_hi) & (p.top - g_hi <= STANDABLE_MAX_M)
+                kept = tuple(o for o, c in zip(self.obstacles, can.tolist(), strict=True) if c)
+                self._standable_prisms = p if len(kept) == len(p) else Prisms(kept)
+            self._ground_terrain = self.terrain
+        return self._standable_prisms
 
     def ground_height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """The height a foot stands on at (x, y): world frame, m in, world z in m out.
@@ -363,11 +392,14 @@ class World:
         footprint holds the point: one whose bottom is at or below the terrain there
         (nothing to get under) and whose top is at most :data:`STANDABLE_MAX_M` above it.
         On flat ground: ``z_min == 0`` and ``height <= STANDABLE_MAX_M``. ``x`` and ``y``
-        broadcast; the result has their shape.
+        broadcast; the result has their shape. Only the obstacles that can be standable
+        somewhere over the terrain are asked (:meth:`_ground_prisms`): the same answer.
         """
         xa, ya = np.asarray(x, np.float64), np.asarray(y, np.float64)
         if xa.shape != ya.shape:
             xa, ya = np.broadcast_arrays(xa, ya)
+        if xa.ndim == 1:  # (the gait's and the contact's points: no reshaping)
+            return self._ground_height(xa, ya)
         return self._ground_height(xa.reshape(-1), ya.reshape(-1)).reshape(xa.shape)
 
     def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
@@ -376,10 +408,12 @@ class World:
             z = np.zeros(len(x))
         else:
             z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
-        pts, obs = self._prisms.containing(x, y)
-        if len(pts):
-            ok = self._standable(pts, obs, z)
-            np.maximum.at(z, pts[ok], self._prisms.top[obs[ok]])
+        ground = self._ground_prisms()
+        if len(ground):
+            pts, obs = ground.containing(x, y)
+            if len(pts):
+                ok = self._standable(ground, pts, obs, z)
+                np.maximum.at(z, pts[ok], ground.top[obs[ok]])
         return z
 
     def foot_blocked(self, points: ArrayLike) -> NDArray[np.bool_]:
@@ -403,7 +437,7 @@ class World:
             ground[uniq] = self.terrain.height_at(flat[uniq, 0], flat[uniq, 1])
             z = flat[pts, 2]
             p = self._prisms
-            inside = (p.z_min[obs] <= z) & (z < p.top[obs]) & ~self._standable(pts, obs, ground)
+            inside = (p.z_min[obs] <= z) & (z < p.top[obs]) & ~self._standable(p, pts, obs, ground)
             out[pts[inside]] = True
         return np.asarray(out.reshape(pa.shape[:-1]))
 
@@ -495,8 +529,7 @@ class World:
         start = np.asarray(start, dtype=np.float64).reshape(-1, 3)
         n = len(start)
         bearing, tilt, length = (_per_ray(v, n) for v in (bearing, tilt, length))
-        if not (np.abs(tilt) < 0.5 * math.pi).all():
-            raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
+        check_tilt(tilt)
         return self._raycast_many(start, bearing, tilt, length)
 
     def _raycast_many(
@@ -549,8 +582,10 @@ class World:
         xy = start[:, :2] + direction * t[:, None]
         if hit_xy is not None:
             xy = np.where(np.isnan(hit_xy), xy, hit_xy)
-        point = np.where(met[:, None], np.column_stack([xy, z0 - t * slope]), np.nan)
-        return RayHits(distance, point, what)
+        point = np.empty((n, 3))
+        point[:, :2] = xy
+        point[:, 2] = z0 - t * slope
+        return RayHits(distance, np.where(met[:, None], point, np.nan), what)
 
     def _nearest_crossing(
         self,
@@ -572,9 +607,9 @@ class World:
         two within [0, reach]. The nearest per ray is written into ``best`` (m, horizontal)
         and ``what`` (the obstacle's label) where it is nearer than what they hold."""
         p = self._ray_prisms
-        zr, sl = z0[r], slope[r]
-        top, bottom = p.top[k], p.z_min[k]
-        lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach[r])
+        zr, sl = z0.take(r), slope.take(r)
+        top, bottom = p.top.take(k), p.z_min.take(k)
+        lo, hi = np.maximum(t_in, 0.0), np.minimum(t_out, reach.take(r))
         flat = sl == 0.0
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t_top = (zr - top) / sl  # where the ray's height is the top
@@ -591,11 +626,13 @@ class World:
             hit = lo <= np.minimum(hi, np.maximum(t_top, t_bottom))
         r, k, lo = r[hit], k[hit], lo[hit]
         order = np.lexsort((lo, r))  # by ray, nearest first
-        r, k, lo = r[order], k[order], lo[order]
-        first = np.ones(len(r), dtype=bool)
-        first[1:] = r[1:] != r[:-1]
-        best[r[first]] = lo[first]
-        what[r[first]] = p.labels[k[first]]
+        r, k, lo = r.take(order), k.take(order), lo.take(order)
+        first = np.empty(len(r), dtype=bool)  # the nearest of each ray
+        first[:1] = True
+        np.not_equal(r[1:], r[:-1], out=first[1:])
+        rays = r[first]
+        best[rays] = lo[first]
+        what[rays] = p.labels.take(k[first])
 
     def _level_rays(
         self,
@@ -690,6 +727,14 @@ _OBSTACLE_FILTER = {
     False: pymunk.ShapeFilter(categories=OBSTACLE_CATEGORY),
 }
 """An obstacle shape's filter while it overlaps the robot's band (True) and while not."""
+
+
+def check_tilt(tilt: FloatArray) -> None:
+    """Refuse rays not within ±90° of level (``tilt`` ``(n,)``, rad, positive down; NaN
+    refused too): what :meth:`World.raycast_many` checks, for callers of
+    :meth:`World._raycast_many` that made their rays themselves (the sensors)."""
+    if not (np.abs(tilt) < 0.5 * math.pi).all():
+        raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
 
 
 def _per_ray(values: ArrayLike, n: int) -> FloatArray:
