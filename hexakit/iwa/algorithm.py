@@ -57,7 +57,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import ClassVar, NamedTuple
 
@@ -265,6 +264,11 @@ class IWAParams(IWAPaperParams):
             raise InputError(f"{cls}: need free_side_exit_deg < free_side_exit_max_deg <= 180")
 
 
+def _same_float(a: float, b: float) -> bool:
+    """True when ``a`` and ``b`` are the same float, the sign of a zero included."""
+    return a == b and math.copysign(1.0, a) == math.copysign(1.0, b)
+
+
 class HitPoint(NamedTuple):
     """Where a boundary was met (B1, B4)."""
 
@@ -380,16 +384,16 @@ class IWA(PaperIWA):
             return super().decide(obs)
         seen = self._read_heights(obs)
         command = super().decide(seen)
-        return dataclasses.replace(
-            command,
-            height=command.height + self.posture.height_offset_m(),
-            step_height=self.posture.step_height_m(),
-        )
+        height = command.height + self.posture.height_offset_m()
+        step_height = self.posture.step_height_m()
+        if step_height is None is command.step_height and _same_float(height, command.height):
+            return command  # the posture changes nothing (standing): the rules' command
+        return dataclasses.replace(command, height=height, step_height=step_height)
 
     def _read_heights(self, obs: Observation) -> Observation:
         """B5: what is ahead, the posture for it, and the readings the rules get: the
         front's, and each side's nearest blocking beam (:func:`blocking_sides`)."""
-        if not obs.sensors or all(s.planar for s in obs.sensors):
+        if not obs.has_height_beams():
             return obs  # no height beams: nothing to read
         distances = blocking_sides(obs.distances, obs.sensors)
         beams = forward_beams(
@@ -418,12 +422,12 @@ class IWA(PaperIWA):
             return obs
         return dataclasses.replace(obs, distances=distances)
 
-    def _handler(self, mode: Mode) -> Callable[[Observation], Decision]:
-        if mode in (Mode.FOLLOW_LEFT, Mode.FOLLOW_RIGHT):
-            return self._follow
-        if mode is Mode.ESCAPE:
-            return self._escape
-        return super()._handler(mode)
+    HANDLERS: ClassVar[dict[Mode, str]] = {
+        **PaperIWA.HANDLERS,
+        Mode.FOLLOW_LEFT: "_follow",
+        Mode.FOLLOW_RIGHT: "_follow",
+        Mode.ESCAPE: "_escape",
+    }
 
     # ---------------------------------------------------------- bookkeeping
     def _remember(self, obs: Observation) -> None:

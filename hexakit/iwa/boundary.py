@@ -12,10 +12,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from hexakit.gait.command import MotionCommand
-from hexakit.iwa.goal import goal_distance, heading_error
+from hexakit.iwa.goal import clip, goal_distance, heading_error
 from hexakit.iwa.interface import Observation
 
 
@@ -63,7 +61,7 @@ def follow_boundary(
         return MotionCommand(vx=speed_mps)
     near = min(wall[0], wall[1])
     wz = toward * gain_radps_per_m * (near - follow_distance_m)
-    return MotionCommand(vx=speed_mps, wz=float(np.clip(wz, -max_steer_radps, max_steer_radps)))
+    return MotionCommand(vx=speed_mps, wz=clip(wz, -max_steer_radps, max_steer_radps))
 
 
 def goal_direction_clear(obs: Observation, clear_m: float) -> bool:

@@ -42,6 +42,7 @@ here, not a cure.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import deque
 from dataclasses import dataclass, fields
@@ -58,6 +59,7 @@ from hexakit.iwa.limits import GAIT_LIMITS, WALKING
 from hexakit.planar import to_body, to_body_xy
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
@@ -117,6 +119,11 @@ class DWAParams:
     memory_readings: int = 5
     spread_deg: float = 10.0
 
+    @functools.cached_property
+    def spread_rad(self) -> float:
+        """``spread_deg`` in radians (worked out once: the parameters are frozen)."""
+        return math.radians(self.spread_deg)
+
     def __post_init__(self) -> None:
         for f in fields(self):
             v = getattr(self, f.name)
@@ -150,6 +157,52 @@ def arcs(v: FloatArray, w: FloatArray, t: FloatArray) -> FloatArray:
     x = np.where(small, v * t, v * np.sin(th) / safe)
     y = np.where(small, 0.5 * v * w * t * t, v * (1.0 - np.cos(th)) / safe)
     return np.stack(np.broadcast_arrays(x, y, th), axis=-1)
+
+
+def touching(path_xy: FloatArray, points_xy: FloatArray, reach_m: float) -> BoolArray:
+    """Whether the robot's circle at each path point touches an obstacle point (reference).
+
+    ``path_xy`` ``(..., 2)`` and ``points_xy`` ``(k, 2)`` are in one frame (m): True where
+    the nearest point is within ``reach_m`` (the robot's radius and margin), i.e.
+    min over the points of ``hypot(q − p)`` − reach <= 0. No points: nothing touches.
+    :func:`touching_fast` gives the same booleans faster; the loop runs that.
+    """
+    if len(points_xy) == 0:
+        return np.zeros(path_xy.shape[:-1], dtype=bool)
+    d = np.hypot(path_xy[..., 0, None] - points_xy[:, 0], path_xy[..., 1, None] - points_xy[:, 1])
+    return np.asarray(d.min(axis=-1) - reach_m <= 0.0)
+
+
+_SAFE_SCALE = 1e100  # below it nothing squared here overflows or is lost in underflow
+
+
+def touching_fast(path_xy: FloatArray, points_xy: FloatArray, reach_m: float) -> BoolArray:
+    """:func:`touching`, bit for bit, without a square root per pair (a fast path).
+
+    The squared distances come from one matrix product, |q − p|² = |q|² − 2 q·p + |p|²,
+    and only their minimum over the points is compared with reach². Computed so, each
+    is within ~8ε·(|q| + |p|)² of the exact value (ε = 2⁻⁵³, any order of summation);
+    a minimum farther than ``band`` (a thousand times that bound, plus 1e-9·reach²) from
+    reach² decides as :func:`touching` does, since ``np.hypot`` is within an ulp or two
+    of the exact distance. The few path points nearer the threshold than that, and any
+    input that is not finite or is beyond ``1e100`` m in size, go to the reference.
+    """
+    if len(points_xy) == 0:
+        return np.zeros(path_xy.shape[:-1], dtype=bool)
+    q = path_xy.reshape(-1, 2)
+    q_max = float(np.abs(q).max()) if len(q) else 0.0
+    p_max = float(np.abs(points_xy).max())
+    if not (q_max + p_max < _SAFE_SCALE and 1.0 / _SAFE_SCALE < reach_m < _SAFE_SCALE):
+        return touching(path_xy, points_xy, reach_m)  # NaN, inf or extreme sizes
+    p2 = np.einsum("ij,ij->i", points_xy, points_xy)  # |p|², (k,)
+    nearest2 = (q @ (-2.0 * points_xy.T) + p2).min(axis=-1) + np.einsum("ij,ij->i", q, q)
+    r2 = reach_m * reach_m
+    band = 1e-12 * (2.0 * (q_max + p_max)) ** 2 + 1e-9 * r2
+    inside: BoolArray = nearest2 < r2 - band
+    unsure = np.flatnonzero(~inside & ~(nearest2 > r2 + band))
+    if len(unsure):
+        inside[unsure] = touching(q[unsure], points_xy, reach_m)
+    return inside.reshape(path_xy.shape[:-1])
 
 
 class DWA:
@@ -219,7 +272,7 @@ class DWA:
             return MotionCommand.stop()
         dt = p.control_period_s if self._last_t is None else max(obs.time_s - self._last_t, 1e-3)
         self._last_t = obs.time_s
-        self.obstacles.append(obs.hit_points(math.radians(p.spread_deg)))
+        self.obstacles.append(obs.hit_points(p.spread_rad))
         pts = self.obstacle_points(obs)
 
         v, w = self.window(dt)
@@ -231,14 +284,8 @@ class DWA:
         t_of_s = s_grid / np.where(moving, V, 1.0)[..., None]  # (nv, nw, steps), s
         path = arcs(V, W, t_of_s)  # (nv, nw, steps, 3); standing still: no path (below)
         reach = p.robot_radius_m + p.margin_m
-        if len(pts):
-            d = np.hypot(path[..., 0, None] - pts[:, 0], path[..., 1, None] - pts[:, 1])
-            clearance = d.min(axis=-1) - reach  # (nv, nw, steps)
-            now = float(np.hypot(pts[:, 0], pts[:, 1]).min() - reach)
-        else:
-            clearance = np.full(path.shape[:-1], np.inf)
-            now = math.inf
-        touch = clearance <= 0.0
+        touch = touching_fast(path[..., :2], pts, reach)  # (nv, nw, steps)
+        now = float(np.hypot(pts[:, 0], pts[:, 1]).min() - reach) if len(pts) else math.inf
         first = np.where(touch.any(axis=-1), touch.argmax(axis=-1), -1)
         s_touch = np.where(first > 0, s_grid[np.maximum(first - 1, 0)], 0.0)
         dist = np.where(first >= 0, s_touch, p.lookahead_m)  # free path length, m

@@ -32,6 +32,15 @@ def goal_distance(obs: Observation) -> float:
     return math.hypot(obs.goal[0] - obs.pose[0], obs.goal[1] - obs.pose[1])
 
 
+def clip(x: float, lo: float, hi: float) -> float:
+    """``x`` limited to [``lo``, ``hi``]: ``float(np.clip(x, lo, hi))`` for one float, in
+    plain Python (numpy's rule, bit for bit: max with ``lo`` first, then min with ``hi``;
+    a tie keeps ``x``, signed zeros included; an ``x`` of NaN stays NaN). The bounds are
+    numbers, not NaN. Numpy on one number costs microseconds."""
+    above = lo if x < lo else x
+    return hi if above > hi else above
+
+
 def steer_for_goal(
     obs: Observation, speed_mps: float, gain_per_s: float, max_turn_radps: float
 ) -> MotionCommand:

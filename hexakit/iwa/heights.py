@@ -48,7 +48,6 @@ x axis (REP 103), angles radians (``max_slope_deg`` at this edge).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -59,7 +58,7 @@ from numpy.typing import NDArray
 
 from hexakit.errors import InputError
 from hexakit.gait.command import MAX_STEP_HEIGHT_M
-from hexakit.iwa.interface import SensorInfo
+from hexakit.iwa.interface import SensorInfo, per_layout
 from hexakit.iwa.limits import POSTURE_LIMITS
 
 FloatArray = NDArray[np.float64]
@@ -218,19 +217,24 @@ def forward_beams(
     ``height_offset_m`` (the body's commanded height offset, m) is added to each mount
     height.
     """
-    index = {n: i for i, n in enumerate(names)}
     return [
-        Beam(
-            s.name,
-            s.x_m,
-            s.height_m + height_offset_m,
-            s.tilt_rad,
-            s.range_m,
-            float(readings[index[s.name]]),
-        )
+        Beam(s.name, s.x_m, s.height_m + height_offset_m, s.tilt_rad, s.range_m, float(readings[i]))
+        for s, i in _forward_sensors(names, sensors)
+    ]
+
+
+@per_layout
+def _forward_sensors(
+    names: tuple[str, ...], sensors: tuple[SensorInfo, ...]
+) -> tuple[tuple[SensorInfo, int], ...]:
+    """The sensors that look ahead (within :data:`FORWARD_BEARING_RAD` of the body's
+    +x) and are among ``names``, each with the index of its reading."""
+    index = {n: i for i, n in enumerate(names)}
+    return tuple(
+        (s, index[s.name])
         for s in sensors
         if s.name in index and abs(s.bearing_rad) <= FORWARD_BEARING_RAD
-    ]
+    )
 
 
 def blocking_sides(distances: FloatArray, sensors: tuple[SensorInfo, ...]) -> FloatArray:
@@ -254,7 +258,7 @@ def blocking_sides(distances: FloatArray, sensors: tuple[SensorInfo, ...]) -> Fl
     return out
 
 
-@functools.lru_cache(maxsize=64)
+@per_layout
 def side_beam_pairs(sensors: tuple[SensorInfo, ...]) -> tuple[tuple[int, int], ...]:
     """(side sensor, one of its height beams) index pairs among ``sensors``
     (:func:`blocking_sides`); computed once per layout."""
@@ -304,18 +308,18 @@ def assess(beams: list[Beam], p: HeightParams | None = None) -> Ahead:
             points.append((along, z, b.name))
     if not points:
         return Ahead("clear", math.inf, math.nan, "nothing within look-ahead")
-    nearest = min(a for a, _, _ in points) - front_x
-    names = ", ".join(n for _, _, n in sorted(points))
+    points.sort()  # nearest first
+    nearest = points[0][0] - front_x
+    names = ", ".join(n for _, _, n in points)
     z_low = min(z for _, z, _ in points)
     z_high = max(z for _, z, _ in points)
     if len(points) >= 2:
-        ordered = sorted(points)
         tan_max = math.tan(math.radians(p.max_slope_deg))
         rising = all(  # rising or undulating ground, no steeper than max_slope_deg
             a1 - a0 > 1e-3 and abs(z1 - z0) <= tan_max * (a1 - a0)
-            for (a0, z0, _), (a1, z1, _) in itertools.pairwise(ordered)
+            for (a0, z0, _), (a1, z1, _) in itertools.pairwise(points)
         )
-        if rising and ordered[0][1] <= tan_max * max(ordered[0][0] - front_x, 0.0) + 0.01:
+        if rising and points[0][1] <= tan_max * max(points[0][0] - front_x, 0.0) + 0.01:
             return Ahead(
                 "ground", math.inf, math.nan, f"rising ground seen by {names}", z_low, z_high
             )

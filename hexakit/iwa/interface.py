@@ -12,17 +12,55 @@ positive from body +x; the world frame is the arena's, z up.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexakit.gait.command import MotionCommand
-from hexakit.planar import to_world_xy
+from hexakit.planar import to_world
 
 FloatArray = NDArray[np.float64]
+T = TypeVar("T")
+
+
+_KEYABLE = (tuple, float, int, type(None))
+
+
+def per_layout(fn: Callable[..., T]) -> Callable[..., T]:
+    """Memoise ``fn`` of a sensor layout (tuples of names and of ``SensorInfo``, and
+    numbers) by the identity of its arguments.
+
+    A simulation builds its sensors' tuples once and hands the same objects to every
+    observation, so what a controller derives from the layout alone (which beams look
+    ahead, which are planar) is worked out once per layout instead of at every decision.
+    The key is the arguments' ``id``s; the memo keeps the arguments themselves, so no id
+    is reused while its entry lives, and tuples of names and ``SensorInfo`` (str, float,
+    bool fields) and numbers cannot change: the memo cannot go stale. Arguments of other
+    types (a list) are never kept; equal arguments in new objects are worked out again.
+    At most 64 entries are kept (then it starts over). ``fn`` must return something
+    immutable (tuples, read-only arrays): every caller shares it.
+    """
+    memo: dict[tuple[int, ...], tuple[tuple[Any, ...], T]] = {}
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any) -> T:
+        key = tuple(map(id, args))
+        entry = memo.get(key)  # a hit: the very objects kept in it (they are alive)
+        if entry is not None:
+            return entry[1]
+        value = fn(*args)
+        if all(type(a) in _KEYABLE for a in args):
+            if len(memo) >= 64:
+                memo.clear()
+            memo[key] = (args, value)
+        return value
+
+    return wrapper
 
 
 class SensorInfo(NamedTuple):
@@ -125,15 +163,18 @@ class Observation:
         following) reads these: a tilted beam's reading is not a distance in the plane,
         and the height beams exist to tell what the planar ones cannot.
         """
-        if not self.sensors or all(s.planar for s in self.sensors):
+        layout = _planar_layout(self.sensor_names, self.sensors)
+        if layout is None:
             return self
-        keep = [i for i, s in enumerate(self.sensors) if s.planar]
+        keep, names, sensors = layout
         return dataclasses.replace(
-            self,
-            distances=self.distances[keep],
-            sensor_names=tuple(self.sensor_names[i] for i in keep),
-            sensors=tuple(self.sensors[i] for i in keep),
+            self, distances=self.distances[keep], sensor_names=names, sensors=sensors
         )
+
+    def has_height_beams(self) -> bool:
+        """True when some sensor is not planar (:attr:`SensorInfo.planar`): the height
+        beams are there, and :meth:`planar` leaves them out."""
+        return _planar_layout(self.sensor_names, self.sensors) is not None
 
     def hit_points(self, spread_rad: float | None = None) -> FloatArray:
         """The points the planar sensors see, ``(k, 2)``, m, **world frame** (rows: hits only).
@@ -144,18 +185,47 @@ class Observation:
         ``pose``. With ``spread_rad`` > 0 it is placed across the whole cone, a point
         every ``spread_rad`` or less at the same distance (the conservative reading).
         """
-        pts = []
+        body = []  # the hits, body frame
         planar = self.planar()
-        for info, d in zip(planar.sensor_geometry(), planar.distances, strict=True):
+        geometry = planar.sensor_geometry()
+        spreads = _cone_offsets(geometry, spread_rad)
+        for info, d, offsets in zip(geometry, planar.distances, spreads, strict=True):
             if d >= info.range_m - 1e-9:
                 continue
-            n = 1 if not spread_rad else 1 + math.ceil(info.cone_rad / spread_rad)
-            offsets = [0.0] if n == 1 else np.linspace(-0.5, 0.5, n) * info.cone_rad
             for off in offsets:
                 bx = info.x_m + d * math.cos(info.bearing_rad + off)
                 by = info.y_m + d * math.sin(info.bearing_rad + off)
-                pts.append(to_world_xy(bx, by, self.pose))
-        return np.array(pts, dtype=np.float64).reshape(-1, 2)
+                body.append((bx, by))
+        return to_world(np.array(body, dtype=np.float64).reshape(-1, 2), self.pose)
+
+
+@per_layout
+def _cone_offsets(
+    geometry: tuple[SensorInfo, ...], spread_rad: float | None
+) -> tuple[tuple[float, ...], ...]:
+    """Per sensor, the angles (rad, from the beam's centre) :meth:`Observation.hit_points`
+    places a hit at: the centre only, or across the cone every ``spread_rad`` or less."""
+    out = []
+    for info in geometry:
+        n = 1 if not spread_rad else 1 + math.ceil(info.cone_rad / spread_rad)
+        offsets = [0.0] if n == 1 else np.linspace(-0.5, 0.5, n) * info.cone_rad
+        out.append(tuple(float(off) for off in offsets))
+    return tuple(out)
+
+
+@per_layout
+def _planar_layout(
+    names: tuple[str, ...], sensors: tuple[SensorInfo, ...]
+) -> tuple[NDArray[np.intp], tuple[str, ...], tuple[SensorInfo, ...]] | None:
+    """:meth:`Observation.planar`'s selection for one layout: None when every sensor is
+    planar (or none is described), else (the planar sensors' indices, read-only; their
+    names; their ``SensorInfo``)."""
+    if not sensors or all(s.planar for s in sensors):
+        return None
+    keep = [i for i, s in enumerate(sensors) if s.planar]
+    index = np.array(keep, dtype=np.intp)
+    index.flags.writeable = False
+    return index, tuple(names[i] for i in keep), tuple(sensors[i] for i in keep)
 
 
 class ModeEvent(NamedTuple):

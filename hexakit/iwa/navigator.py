@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 from hexakit.errors import InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.algorithm import IWAParams
-from hexakit.iwa.goal import goal_distance
+from hexakit.iwa.goal import clip, goal_distance
 from hexakit.iwa.interface import Observation
 from hexakit.mapping.cones import SensorCone, update_from_readings
 from hexakit.mapping.grid import MapSnapshot, OccupancyGrid, SensorModel
@@ -228,6 +228,8 @@ class Navigator:
         self._goal_xy: tuple[float, float] | None = None
         self._turn_sign = 1.0
         self._cones: tuple[SensorCone, ...] | None = None
+        self._cone_names: tuple[str, ...] = ()
+        self._mount_reach_m = 0.0  # the farthest mount from the body centre, m
 
     @property
     def state(self) -> str:
@@ -260,7 +262,7 @@ class Navigator:
             self._enter(Mode.TURN, obs, f"the path is {math.degrees(carrot_error):+.0f}° off")
             return MotionCommand(wz=math.copysign(p.turn_rate_radps, carrot_error))
         self._enter(Mode.WALK, obs, "facing the path")
-        wz = float(np.clip(p.heading_gain * carrot_error, -p.turn_rate_radps, p.turn_rate_radps))
+        wz = clip(p.heading_gain * carrot_error, -p.turn_rate_radps, p.turn_rate_radps)
         return MotionCommand(vx=p.speed_mps * math.cos(carrot_error) ** 2, wz=wz)
 
     def _safety(self, obs: Observation, carrot_error: float | None) -> MotionCommand | None:
@@ -295,7 +297,7 @@ class Navigator:
     # ---------------------------------------------------------- map and plan
     def cones(self, obs: Observation) -> tuple[SensorCone, ...]:
         """The sensors' cones, in the observation's sensor order."""
-        if self._cones is None or tuple(c.name for c in self._cones) != obs.sensor_names:
+        if self._cones is None or self._cone_names != obs.sensor_names:
             try:
                 geometry = obs.sensor_geometry()
             except KeyError as exc:
@@ -304,6 +306,8 @@ class Navigator:
                 SensorCone(s.name, s.x_m, s.y_m, s.bearing_rad, s.cone_rad, s.range_m)
                 for s in geometry
             )
+            self._cone_names = tuple(c.name for c in self._cones)
+            self._mount_reach_m = max(c.x_m**2 + c.y_m**2 for c in self._cones) ** 0.5
         return self._cones
 
     def _map(self, obs: Observation) -> None:
@@ -323,7 +327,8 @@ class Navigator:
         assert self._goal_xy is not None  # set by _map
         p = self.params
         self.grid.ensure_points(np.array([obs.pose[:2], self._goal_xy]))
-        reach = obs.range_m + max(c.x_m**2 + c.y_m**2 for c in self.cones(obs.planar())) ** 0.5
+        # The farthest a reading marks the map (the cones are those _map just used).
+        reach = obs.range_m + self._mount_reach_m
         rebuilt, changed = self.costmap.update(self.grid, obs.pose[:2], reach + self.grid.cell_m)
         start = self._cell((obs.pose[0], obs.pose[1]))
         if rebuilt or self.planner is None:

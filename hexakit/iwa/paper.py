@@ -401,18 +401,22 @@ class PaperIWA:
         self.events.append(ModeEvent(obs.time_s, m.mode.value, mode.value, cause))
         m.mode, m.since_s, m.turn_start_yaw = mode, obs.time_s, obs.pose[2]
 
+    #: The handler of each mode: the name of the method that holds its rule.
+    HANDLERS: ClassVar[dict[Mode, str]] = {
+        Mode.AT_GOAL: "_at_goal",
+        Mode.FORWARD: "_forward",
+        Mode.ASSESS: "_assess",
+        Mode.TURN_LEFT: "_turn",
+        Mode.TURN_RIGHT: "_turn",
+        Mode.REVERSE: "_reverse",
+        Mode.SIDESTEP_LEFT: "_sidestep",
+        Mode.SIDESTEP_RIGHT: "_sidestep",
+    }
+
     def _handler(self, mode: Mode) -> Callable[[Observation], Decision]:
-        handlers: dict[Mode, Callable[[Observation], Decision]] = {
-            Mode.AT_GOAL: self._at_goal,
-            Mode.FORWARD: self._forward,
-            Mode.ASSESS: self._assess,
-            Mode.TURN_LEFT: self._turn,
-            Mode.TURN_RIGHT: self._turn,
-            Mode.REVERSE: self._reverse,
-            Mode.SIDESTEP_LEFT: self._sidestep,
-            Mode.SIDESTEP_RIGHT: self._sidestep,
-        }
-        return handlers[mode]
+        """The handler of ``mode`` (:attr:`HANDLERS`), bound to this controller."""
+        handler: Callable[[Observation], Decision] = getattr(self, self.HANDLERS[mode])
+        return handler
 
     # ------------------------------------------------- priority rules R0-R2
     def _priority(self, obs: Observation) -> tuple[Mode, str] | None:

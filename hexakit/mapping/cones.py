@@ -36,16 +36,20 @@ The sensors' geometry (mount, bearing, cone, range) comes with each observation
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from typing import NamedTuple, Protocol
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from hexakit.errors import InputError
 from hexakit.mapping.grid import OccupancyGrid, logit
 from hexakit.planar import to_world
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 
 class SensorCone(NamedTuple):
@@ -115,22 +119,17 @@ def update_from_readings(
     d = np.asarray(distances_m, dtype=float).reshape(-1)
     if len(d) != len(cones):
         raise InputError(f"update_from_readings: {len(d)} readings for {len(cones)} cones")
-    # Fan every cone into rays: which cone each ray belongs to, its bearing and length.
-    counts = [rays_per_cone(cone, grid.cell_m) for cone in cones]
-    which = np.repeat(np.arange(len(cones)), counts)
-    frac = np.concatenate([np.zeros(1) if n == 1 else np.arange(n) / (n - 1) - 0.5 for n in counts])
-    width = np.array([cone.cone_rad for cone in cones])
-    bearing = np.array([cone.bearing_rad for cone in cones])[which] + width[which] * frac
-    mount = np.array([[cone.x_m, cone.y_m] for cone in cones])[which]
-    rng = np.array([cone.range_m for cone in cones])
+    # Fan every cone into rays: which cone each ray belongs to, its bearing and mount.
+    which, bearing, mount, rng = fan(tuple(cones), grid.cell_m)
     hit_cone = d < rng - 1e-6
     length = np.clip(d, 0.0, rng)[which]
     hit = hit_cone[which]
 
     # The arc cell of each ray of a cone that hit, and its share of the hit.
     origin = to_world(mount, pose)  # the sensors' positions, world frame
-    a = pose[2] + bearing
-    ends = origin + length[:, None] * np.column_stack([np.cos(a), np.sin(a)])
+    a = float(pose[2]) + bearing
+    u = np.column_stack([np.cos(a), np.sin(a)])
+    ends = origin + length[:, None] * u
     grid.ensure_points(ends)
     ij = np.floor(ends / grid.cell_m).astype(np.int64)
     ia, ib = ij[:, 0] - grid.offset[0], ij[:, 1] - grid.offset[1]
@@ -149,4 +148,25 @@ def update_from_readings(
         cell_open / np.maximum(open_per_cone[cell_cone], 1),
     )
     weights = np.where(hit, share[inverse.reshape(-1)], 0.0)
-    grid.update_rays(pose, mount, bearing, length, hit, weights)
+    # update_rays(pose, mount, bearing, length, hit, weights), with the rays made here.
+    grid.update_world_rays(origin, u, length, hit, weights)
+
+
+@functools.lru_cache(maxsize=64)
+def fan(
+    cones: tuple[SensorCone, ...], cell_m: float
+) -> tuple[IntArray, FloatArray, FloatArray, FloatArray]:
+    """The rays that fan ``cones`` (:func:`rays_per_cone` each, evenly across the cone):
+    which cone each ray is of (r,), its bearing (r,), rad, and its mount (r, 2), m, body
+    frame; and each cone's range (n,), m. Worked out once per layout and cell; the
+    arrays are read-only (shared)."""
+    counts = [rays_per_cone(cone, cell_m) for cone in cones]
+    which = np.repeat(np.arange(len(cones)), counts)
+    frac = np.concatenate([np.zeros(1) if n == 1 else np.arange(n) / (n - 1) - 0.5 for n in counts])
+    width = np.array([cone.cone_rad for cone in cones])
+    bearing = np.array([cone.bearing_rad for cone in cones])[which] + width[which] * frac
+    mount = np.array([[cone.x_m, cone.y_m] for cone in cones])[which]
+    rng = np.array([cone.range_m for cone in cones])
+    for array in (which, bearing, mount, rng):
+        array.flags.writeable = False
+    return which, bearing, mount, rng

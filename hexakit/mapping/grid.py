@@ -187,14 +187,18 @@ def traverse(
     near, far = T[:, :-1], T[:, 1:]
     valid = far - near > 1e-12
     ray, seg = np.nonzero(valid)
-    mid = 0.5 * (near[ray, seg] + far[ray, seg])
-    p = o[ray] + mid[:, None] * u[ray]
+    # near[ray, seg] and far[ray, seg], as np.take of the flat rows (numpy's fancy
+    # indexing of 2-D arrays is an order of magnitude slower for the same values).
+    at = ray * T.shape[1] + seg
+    near_t, far_t = T.take(at), T.take(at + 1)
+    mid = 0.5 * (near_t + far_t)
+    p = o.take(ray, axis=0) + mid[:, None] * u.take(ray, axis=0)
     ij = np.floor(p / cell_m).astype(np.int64)
-    far_t = far[ray, seg]
     # A ray starting within rounding of a grid line crosses it a hair after t = 0: the
     # two pieces lie in one cell. Keep each run of one cell once (its last, farthest row).
     last = np.ones(len(ray), dtype=bool)
-    last[:-1] = ~((ray[:-1] == ray[1:]) & np.all(ij[:-1] == ij[1:], axis=1))
+    same_cell = (ij[:-1, 0] == ij[1:, 0]) & (ij[:-1, 1] == ij[1:, 1])
+    last[:-1] = ~((ray[:-1] == ray[1:]) & same_cell)
     return RaySegments(ray[last].astype(np.int64), ij[last, 0], ij[last, 1], far_t[last])
 
 
@@ -366,13 +370,30 @@ class OccupancyGrid:
         origin = to_world(ob, (x, y, yaw))  # the sensors' positions, world frame
         a = yaw + bearing
         u = np.column_stack([np.cos(a), np.sin(a)])
+        self.update_world_rays(origin, u, d, hit, w)
+
+    def update_world_rays(
+        self,
+        origin: FloatArray,
+        u: FloatArray,
+        d: FloatArray,
+        hit: BoolArray,
+        w: FloatArray,
+    ) -> None:
+        """:meth:`update_rays` from the rays in the world frame, unchecked (for trusted
+        callers that have them already, :func:`~hexakit.mapping.cones.update_from_readings`).
+
+        ``origin`` (n, 2), m, and ``u`` (n, 2), unit vectors: world frame; ``d`` (n,)
+        distances >= 0, m; ``hit`` (n,) bool; ``w`` (n,) hit weights; n >= 1.
+        """
         end = origin + d[:, None] * u
         self.ensure_points(np.concatenate([origin, end + _NUDGE_M * u]))
 
         seg = traverse(origin, u, d, self.cell_m)
         hit_ij = np.floor((end + _NUDGE_M * u) / self.cell_m).astype(np.int64)
         # The hit cell itself is never "seen through", even where a segment lies in it.
-        in_hit_cell = hit[seg.ray] & (seg.i == hit_ij[seg.ray, 0]) & (seg.j == hit_ij[seg.ray, 1])
+        hit_i, hit_j = hit_ij[:, 0].take(seg.ray), hit_ij[:, 1].take(seg.ray)  # per segment
+        in_hit_cell = hit.take(seg.ray) & (seg.i == hit_i) & (seg.j == hit_j)
         keep = ~in_hit_cell
         i0, j0 = self.offset
         ny = self.shape[1]
