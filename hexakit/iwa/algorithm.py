@@ -70,7 +70,7 @@ from hexakit.iwa.heights import (
     HeightParams,
     Posture,
     assess,
-    blocking_sides,
+    blocking_readings,
     check_heights,
     forward_beams,
 )
@@ -392,13 +392,15 @@ class IWA(PaperIWA):
 
     def _read_heights(self, obs: Observation) -> Observation:
         """B5: what is ahead, the posture for it, and the readings the rules get: the
-        front's, and each side's nearest blocking beam (:func:`blocking_sides`)."""
+        front's, and each side's nearest blocking beam (:func:`blocking_sides
+        <hexakit.iwa.heights.blocking_sides>`)."""
         if not obs.has_height_beams():
             return obs  # no height beams: nothing to read
-        distances = blocking_sides(obs.distances, obs.sensors)
-        beams = forward_beams(
-            obs.sensor_names, obs.distances, obs.sensors, self.posture.height_offset_m()
-        )
+        # Plain floats from here on: numpy on single numbers costs microseconds each.
+        readings: list[float] = np.asarray(obs.distances, dtype=np.float64).tolist()
+        distances = blocking_readings(readings, obs.sensors)
+        offset = self.posture.height_offset_m()
+        beams = forward_beams(obs.sensor_names, readings, obs.sensors, offset)
         if "front" in obs.sensor_names and any(b.name != "front" for b in beams):
             ahead = assess(beams, self.heights)
             before = self.posture.kind
@@ -418,9 +420,9 @@ class IWA(PaperIWA):
                 distances[i] = obs.sensors[i].range_m  # rising ground: walk on
             elif not self.posture.passable(ahead):
                 distances[i] = min(distances[i], ahead.distance_m)  # what the body would hit
-        if np.array_equal(distances, obs.distances):
+        if distances == readings:
             return obs
-        return dataclasses.replace(obs, distances=distances)
+        return dataclasses.replace(obs, distances=np.array(distances, dtype=np.float64))
 
     HANDLERS: ClassVar[dict[Mode, str]] = {
         **PaperIWA.HANDLERS,

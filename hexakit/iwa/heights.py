@@ -206,16 +206,16 @@ def check_heights(p: object, owner: str) -> None:
 
 def forward_beams(
     names: tuple[str, ...],
-    readings: FloatArray,
+    readings: FloatArray | list[float],
     sensors: tuple[SensorInfo, ...],
     height_offset_m: float = 0.0,
 ) -> list[Beam]:
     """The beams among ``sensors`` that look ahead, with their readings.
 
     ``sensors`` are the observation's :class:`~hexakit.iwa.interface.SensorInfo`,
-    ``readings`` its distances in the order of ``names``. The sensors ride on the body:
-    ``height_offset_m`` (the body's commanded height offset, m) is added to each mount
-    height.
+    ``readings`` its distances (m; an array or a list) in the order of ``names``. The
+    sensors ride on the body: ``height_offset_m`` (the body's commanded height offset,
+    m) is added to each mount height.
     """
     return [
         Beam(s.name, s.x_m, s.height_m + height_offset_m, s.tilt_rad, s.range_m, float(readings[i]))
@@ -249,12 +249,20 @@ def blocking_sides(distances: FloatArray, sensors: tuple[SensorInfo, ...]) -> Fl
     hit of the three. A beam reading its range sees nothing and changes nothing. The
     forward beams are :func:`assess`'s, not merged here.
 
-    ``distances`` are in the order of ``sensors``; a new array is returned.
+    ``distances`` are in the order of ``sensors``; a new array is returned (the rule is
+    :func:`blocking_readings`, on plain floats).
     """
-    out = np.array(distances, dtype=np.float64)
+    merged = blocking_readings(np.asarray(distances, dtype=np.float64).tolist(), sensors)
+    return np.array(merged, dtype=np.float64)
+
+
+def blocking_readings(readings: list[float], sensors: tuple[SensorInfo, ...]) -> list[float]:
+    """:func:`blocking_sides` on a list of floats (m, in the order of ``sensors``): a new
+    list, each side sensor's reading the nearest of its own and its height beams'."""
+    out = list(readings)
     for i, j in side_beam_pairs(sensors):
-        if distances[j] < sensors[j].range_m * (1.0 - 1e-6):
-            out[i] = min(out[i], float(distances[j]))
+        if readings[j] < sensors[j].range_m * (1.0 - 1e-6):
+            out[i] = min(out[i], readings[j])
     return out
 
 

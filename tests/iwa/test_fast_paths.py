@@ -11,8 +11,10 @@ from hypothesis.extra.numpy import arrays
 
 from hexakit.iwa.dwa import touching, touching_fast
 from hexakit.iwa.goal import clip
+from hexakit.iwa.heights import blocking_readings, blocking_sides, side_beam_pairs
 from hexakit.iwa.interface import PAPER_SENSORS, Observation, per_layout
 from hexakit.planar import to_world_xy
+from tests.iwa.test_heights import LAYOUT
 
 coord = st.floats(-3.0, 3.0, allow_nan=False)
 FINITE = st.floats(allow_nan=False, allow_infinity=False, width=64)
@@ -109,3 +111,21 @@ def test_per_layout_keys_by_identity() -> None:
     count([1, 2, 3], one)  # type: ignore[arg-type]
     count([1, 2, 3], one)  # type: ignore[arg-type]
     assert len(calls) == 5  # a list is never kept
+
+
+def _blocking_sides_reference(distances: np.ndarray, sensors) -> np.ndarray:
+    """heights.blocking_sides as first written, on the array."""
+    out = np.array(distances, dtype=np.float64)
+    for i, j in side_beam_pairs(sensors):
+        if distances[j] < sensors[j].range_m * (1.0 - 1e-6):
+            out[i] = min(out[i], float(distances[j]))
+    return out
+
+
+@settings(max_examples=100, deadline=None)
+@given(data=st.data())
+def test_blocking_sides_on_floats_is_what_it_was(data) -> None:
+    d = data.draw(arrays(np.float64, len(LAYOUT), elements=st.floats(0.0, 1.0)))
+    want = _blocking_sides_reference(d, LAYOUT)
+    assert np.array_equal(blocking_sides(d, LAYOUT), want)
+    assert np.array_equal(np.array(blocking_readings(d.tolist(), LAYOUT)), want)
