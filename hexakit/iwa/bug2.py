@@ -39,6 +39,7 @@ from hexakit.iwa.boundary import follow_boundary, goal_direction_clear
 from hexakit.iwa.goal import goal_distance, steer_for_goal
 from hexakit.iwa.interface import ModeEvent, Observation
 from hexakit.iwa.limits import GAIT_LIMITS, WALKING
+from hexakit.iwa.paper import side_readings
 
 
 class Bug2Mode(Enum):
@@ -257,8 +258,7 @@ class Bug2:
     # ----------------------------------------------------------- helpers
     @staticmethod
     def _side(obs: Observation, side: str) -> tuple[float, float, float]:
-        k = "L" if side == "left" else "R"
-        return (obs.reading(f"{k}1"), obs.reading(f"{k}2"), obs.reading(f"{k}3"))
+        return side_readings(obs, side)
 
     def _on_mline(self, obs: Observation) -> bool:
         """On the line from the start S to the target T, within ``mline_tolerance_m``."""

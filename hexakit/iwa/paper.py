@@ -290,10 +290,14 @@ class IWAMemory:
     turn_start_yaw: float = 0.0
 
 
+SIDE_SENSORS = {"left": ("L1", "L2", "L3"), "right": ("R1", "R2", "R3")}
+"""The side sensors' names, front to rear: DL1..DL3 and DR1..DR3."""
+
+
 def side_readings(obs: Observation, side: str) -> tuple[float, float, float]:
     """(X1, X2, X3), front to rear, m: DL1..DL3 for side "left", DR1..DR3 for "right"."""
-    p = "L" if side == "left" else "R"
-    return (obs.reading(f"{p}1"), obs.reading(f"{p}2"), obs.reading(f"{p}3"))
+    x1, x2, x3 = SIDE_SENSORS["left" if side == "left" else "right"]
+    return (obs.reading(x1), obs.reading(x2), obs.reading(x3))
 
 
 def other_side(side: str) -> str:
@@ -571,6 +575,7 @@ if __name__ == "__main__":  # pragma: no cover
 __all__ = [
     "MODES",
     "PAPER_TRANSITIONS",
+    "SIDE_SENSORS",
     "IWAMemory",
     "IWAPaperParams",
     "Mode",
