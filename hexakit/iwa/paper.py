@@ -290,10 +290,14 @@ class IWAMemory:
     turn_start_yaw: float = 0.0
 
 
+SIDE_SENSORS = {"left": ("L1", "L2", "L3"), "right": ("R1", "R2", "R3")}
+"""The side sensors' names, front to rear: DL1..DL3 and DR1..DR3."""
+
+
 def side_readings(obs: Observation, side: str) -> tuple[float, float, float]:
     """(X1, X2, X3), front to rear, m: DL1..DL3 for side "left", DR1..DR3 for "right"."""
-    p = "L" if side == "left" else "R"
-    return (obs.reading(f"{p}1"), obs.reading(f"{p}2"), obs.reading(f"{p}3"))
+    x1, x2, x3 = SIDE_SENSORS["left" if side == "left" else "right"]
+    return (obs.reading(x1), obs.reading(x2), obs.reading(x3))
 
 
 def other_side(side: str) -> str:
@@ -401,18 +405,22 @@ class PaperIWA:
         self.events.append(ModeEvent(obs.time_s, m.mode.value, mode.value, cause))
         m.mode, m.since_s, m.turn_start_yaw = mode, obs.time_s, obs.pose[2]
 
+    #: The handler of each mode: the name of the method that holds its rule.
+    HANDLERS: ClassVar[dict[Mode, str]] = {
+        Mode.AT_GOAL: "_at_goal",
+        Mode.FORWARD: "_forward",
+        Mode.ASSESS: "_assess",
+        Mode.TURN_LEFT: "_turn",
+        Mode.TURN_RIGHT: "_turn",
+        Mode.REVERSE: "_reverse",
+        Mode.SIDESTEP_LEFT: "_sidestep",
+        Mode.SIDESTEP_RIGHT: "_sidestep",
+    }
+
     def _handler(self, mode: Mode) -> Callable[[Observation], Decision]:
-        handlers: dict[Mode, Callable[[Observation], Decision]] = {
-            Mode.AT_GOAL: self._at_goal,
-            Mode.FORWARD: self._forward,
-            Mode.ASSESS: self._assess,
-            Mode.TURN_LEFT: self._turn,
-            Mode.TURN_RIGHT: self._turn,
-            Mode.REVERSE: self._reverse,
-            Mode.SIDESTEP_LEFT: self._sidestep,
-            Mode.SIDESTEP_RIGHT: self._sidestep,
-        }
-        return handlers[mode]
+        """The handler of ``mode`` (:attr:`HANDLERS`), bound to this controller."""
+        handler: Callable[[Observation], Decision] = getattr(self, self.HANDLERS[mode])
+        return handler
 
     # ------------------------------------------------- priority rules R0-R2
     def _priority(self, obs: Observation) -> tuple[Mode, str] | None:
@@ -567,6 +575,7 @@ if __name__ == "__main__":  # pragma: no cover
 __all__ = [
     "MODES",
     "PAPER_TRANSITIONS",
+    "SIDE_SENSORS",
     "IWAMemory",
     "IWAPaperParams",
     "Mode",
