@@ -125,10 +125,12 @@ FOOTHOLD_SHORT_M = 0.01
 FOOTHOLD_SAMPLES = 3
 """Points checked along that last stretch of each candidate step."""
 _STROKE_MEMO_SIZE = 4096  # answers of the stroke check kept (then forgotten at once)
-_SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
+_SWING_U = np.linspace(0.1, 0.9, 9)[:, None, None]  # the stroke check's swing points' progress
 _FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
 _FRACTIONS = np.array((1.0, *STEP_SHORTENING))  # the fractions of a step tried, the whole first
 _BACKS = np.array(_FOOTHOLD_BACKS)
+_ALL_FEET = np.ones(6, dtype=bool)  # the levelling plane goes through all six
+_ALL_FEET.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -281,6 +283,10 @@ def lift(u: float | FloatArray, height: float) -> float | FloatArray:
     if isinstance(u, float):
         return height * 0.5 * (1.0 - math.cos(2.0 * math.pi * u))
     return np.asarray(height * 0.5 * (1.0 - np.cos(2.0 * np.pi * u)))
+
+
+_SWING_S = cycloid(_SWING_U)  # the horizontal profile at the stroke check's swing points
+_SWING_U.flags.writeable = _SWING_S.flags.writeable = False
 
 
 @dataclass
@@ -463,10 +469,10 @@ class GaitGenerator:
         stroke[..., :2] = to_body(touchdown[:, :2], moves[:, None, :])  # (7, 6, 2)
         stroke[..., 2] = self._ground_z
         liftoff = stroke[-1]
-        u = _SWING_U[:, None, None]
-        np.add(liftoff, cycloid(u) * (touchdown - liftoff), out=swing)
-        swing[..., 2] = self._ground_z + lift(u[..., 0], h)
-        return self._to_body(points, pose)
+        np.add(liftoff, _SWING_S * (touchdown - liftoff), out=swing)
+        swing[..., 2] = self._ground_z + lift(_SWING_U[..., 0], h)
+        # No pose offset: the walking frame is the body frame (as in _solve).
+        return self._to_body(points, pose) if pose.any() else points
 
     def _stroke_ok(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
@@ -570,7 +576,7 @@ class GaitGenerator:
         else:
             footprint = feet.copy()
             footprint[:, 2] = under
-            h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
+            h, roll, pitch = plane_height_roll_pitch(footprint, _ALL_FEET)
             if not math.isfinite(h):
                 return tuple(offsets.tolist())
             lim = self.config.max_level_rad
@@ -636,8 +642,8 @@ class GaitGenerator:
         _check_callable(ground, "ground", "GaitGenerator.step")
         _check_callable(foothold_ok, "foothold_ok", "GaitGenerator.step")
         c = self.config
-        if command != self._target.command:
-            self._set_target(command)
+        if command is not self._target.command and command != self._target.command:
+            self._set_target(command)  # a new command (the same object is the same command)
         target = self._target
 
         # Slew the applied twist toward the (feasible) target.

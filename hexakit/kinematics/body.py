@@ -189,7 +189,9 @@ def _leg_to_body_points(pl: FloatArray, geometry: HexapodGeometry) -> FloatArray
 
 
 def _leg_to_body(pl: FloatArray, mounts: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
-    out = np.empty(np.broadcast_shapes(pl.shape, mounts.shape))
+    """Leg-frame points ``pl`` (..., 6, 3) or (..., 6, k, 3) → body frame; ``mounts``,
+    ``c``, ``s`` shaped to broadcast into ``pl`` (so the result has its shape)."""
+    out = np.empty(pl.shape)
     out[..., 0] = c * pl[..., 0] - s * pl[..., 1]
     out[..., 1] = s * pl[..., 0] + c * pl[..., 1]
     out[..., 2] = pl[..., 2]

@@ -33,6 +33,7 @@ Every function broadcasts over leading axes: feet ``(..., 6, 3)``, poses ``(...,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from itertools import combinations
 from typing import NamedTuple
@@ -390,8 +391,8 @@ def _rest_one(
     """:func:`_rest` for one robot (feet (6, 3), pose (3,)), the scalars as plain floats:
     the same operations in the same order, so the same answer to the bit, without
     numpy's cost on arrays of six."""
-    c, s = float(np.cos(pa[2])), float(np.sin(pa[2]))  # _yaw_cs, as floats
-    px, py = float(pa[0]), float(pa[1])
+    px, py, yaw = pa.tolist()
+    c, s = math.cos(yaw), math.sin(yaw)  # _yaw_cs, as floats (math's are numpy's to the bit)
     for i in range(REST_ITERATIONS + 1):
         # The feet in the heading frame (tilted by the roll and pitch, not the yaw).
         R = _rotation_rpy_scalar(float(roll), float(pitch), 0.0)  # rotation_rpy's
@@ -408,11 +409,11 @@ def _rest_one(
         # d = (x, y, z − g): the feet's heights above the ground under them.
         x, y, fz = zip(*fl, strict=True)
         z = [a - b for a, b in zip(fz, gl, strict=False)]
-        com_xy = (R @ com)[:2]
-        cx, cy = float(com_xy[0]), float(com_xy[1])
+        com_h = R @ com  # the COM in the heading frame
+        cx, cy, _ = com_h.tolist()
         abc = _facet_one(x, y, z, cx, cy)
         if abc is None:  # no facet, or NaN: the general rules
-            fA, fB, fC = _facet(np.array([x, y, z]).T, com_xy)
+            fA, fB, fC = _facet(np.array([x, y, z]).T, com_h[:2])
             abc = (float(fA), float(fB), float(fC))
         A, B, C = abc
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
@@ -433,7 +434,7 @@ def _rest_one(
     zm = np.float64(-C)
     if with_margin:  # the COM moves by the turn too
         shift = np.array([A * com[2], B * com[2]])
-        margin = np.asarray(stability_margin(feet_heading[:, :2], support, com_xy + shift))
+        margin = np.asarray(stability_margin(feet_heading[:, :2], support, com_h[:2] + shift))
     else:
         margin = np.array(np.nan)
     return Rest(zm, zm - g[6], roll, pitch, support, margin, g[:6], clear, feet_heading)

@@ -136,13 +136,14 @@ _ORIGIN.flags.writeable = False
 def _stability_margin(xy: FloatArray, s: NDArray[np.bool_], c: FloatArray) -> FloatArray:
     """:func:`stability_margin` of checked arrays: feet ``(..., 6, 2)``, stance ``(..., 6)``
     and COM ``(..., 2)``, whose leading axes broadcast."""
-    shape = np.broadcast_shapes(xy.shape[:-2], s.shape[:-1], c.shape[:-1])
-    if xy.shape[:-2] != shape:
-        xy = np.broadcast_to(xy, (*shape, 6, 2))
-    if s.shape[:-1] != shape:
-        s = np.broadcast_to(s, (*shape, 6))
-    if c.shape[:-1] != shape:
-        c = np.broadcast_to(c, (*shape, 2))
+    if not xy.shape[:-2] == s.shape[:-1] == c.shape[:-1]:  # (one robot: all three are ())
+        shape = np.broadcast_shapes(xy.shape[:-2], s.shape[:-1], c.shape[:-1])
+        if xy.shape[:-2] != shape:
+            xy = np.broadcast_to(xy, (*shape, 6, 2))
+        if s.shape[:-1] != shape:
+            s = np.broadcast_to(s, (*shape, 6))
+        if c.shape[:-1] != shape:
+            c = np.broadcast_to(c, (*shape, 2))
 
     ab = xy[..., _PAIRS, :]  # (..., 15, 2, 2): the two ends of every pair
     a = ab[..., 0, :]
