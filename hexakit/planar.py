@@ -26,7 +26,16 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
 
-__all__ = ["rotate", "rotate_xy", "to_body", "to_body_xy", "to_world", "to_world_xy", "wrap"]
+__all__ = [
+    "rotate",
+    "rotate_xy",
+    "to_body",
+    "to_body_xy",
+    "to_body_xy_many",
+    "to_world",
+    "to_world_xy",
+    "wrap",
+]
 
 
 def wrap(angle: float) -> float:
@@ -36,7 +45,11 @@ def wrap(angle: float) -> float:
 
 def rotate_xy(x: float, y: float, theta: float) -> tuple[float, float]:
     """The vector (x, y) turned counter-clockwise by ``theta`` rad."""
-    c, s = math.cos(theta), math.sin(theta)
+    return _turn(x, y, math.cos(theta), math.sin(theta))
+
+
+def _turn(x: float, y: float, c: float, s: float) -> tuple[float, float]:
+    """(x, y) turned by the angle whose cosine and sine are ``c`` and ``s``."""
     return (x * c - y * s, x * s + y * c)
 
 
@@ -51,6 +64,16 @@ def to_body_xy(x: float, y: float, pose: tuple[float, float, float]) -> tuple[fl
     return rotate_xy(x - pose[0], y - pose[1], -pose[2])
 
 
+def to_body_xy_many(
+    points: list[tuple[float, float]], pose: tuple[float, float, float]
+) -> list[tuple[float, float]]:
+    """:func:`to_body_xy` of several world-frame points (x, y), metres, for one ``pose``:
+    the same operations point by point, the rotation's cosine and sine computed once."""
+    px, py, yaw = pose
+    c, s = math.cos(-yaw), math.sin(-yaw)
+    return [_turn(x - px, y - py, c, s) for x, y in points]
+
+
 def rotate(points: ArrayLike, theta: ArrayLike) -> FloatArray:
     """Vectors ``(..., 2)`` turned counter-clockwise by ``theta`` (rad, broadcasting over
     the leading axes)."""
@@ -60,13 +83,13 @@ def rotate(points: ArrayLike, theta: ArrayLike) -> FloatArray:
         t = float(theta)  # type: ignore[arg-type]
         c: float | FloatArray = math.cos(t)
         s: float | FloatArray = math.sin(t)
-        out = np.empty(p.shape)
     else:
         th = np.asarray(theta, dtype=np.float64)[..., None]
         c, s = np.cos(th), np.sin(th)
-        out = np.empty(np.broadcast_shapes(p.shape, th.shape[:-1] + (2,)))
     x, y = p[..., 0:1], p[..., 1:2]
-    np.subtract(x * c, y * s, out=out[..., 0:1])
+    xc = x * c  # (..., 1): the points and the angles broadcast
+    out = np.empty((*xc.shape[:-1], 2))
+    np.subtract(xc, y * s, out=out[..., 0:1])
     np.add(x * s, y * c, out=out[..., 1:2])
     return out
 

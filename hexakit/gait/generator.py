@@ -105,7 +105,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
+from hexakit.planar import to_body, to_body_xy_many, to_world, to_world_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -684,6 +684,17 @@ class GaitGenerator:
         # A point of the ground moves in the walking frame opposite the body: it is at
         # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
         moved = twist_displacement(vx, vy, wz, dt)
+        # Each leg has one point of the ground to move so: its foot on the ground (or
+        # in a hollow), or its swing's lift-off point. All six with one rotation.
+        points: list[tuple[float, float]] = []
+        for i, (x, y, _) in enumerate(self._feet):
+            plan = self._plans[i]
+            if self._stance[i] or not in_swing[i]:
+                points.append((x, y))
+            else:
+                assert plan is not None  # a leg in the air has a plan (made at lift-off)
+                points.append((plan.lx, plan.ly))
+        ground_xy = to_body_xy_many(points, moved)
 
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
@@ -697,7 +708,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = to_body_xy(x, y, moved)
+                x, y = ground_xy[i]
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -707,7 +718,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = to_body_xy(x, y, moved)
+                x, y = ground_xy[i]
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -722,7 +733,7 @@ class GaitGenerator:
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
+            plan.lx, plan.ly = ground_xy[i]
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -878,8 +889,10 @@ class GaitGenerator:
         # the same operations as point by point, without a list of tuples to convert.
         lx, ly, dx, dy, ux, uy = np.array(rows).T[:, :, None, None]
         k, b = _FRACTIONS[:, None], _BACKS[None, :]
-        pts = np.stack((lx + k * dx - b * ux, ly + k * dy - b * uy), axis=-1)
-        pts = pts.reshape(len(legs), -1, 2)  # (legs, fractions × backs, 2)
+        grid = np.empty((len(legs), len(fractions), len(backs), 2))
+        grid[..., 0] = lx + k * dx - b * ux
+        grid[..., 1] = ly + k * dy - b * uy
+        pts = grid.reshape(len(legs), -1, 2)  # (legs, fractions × backs, 2)
         ok = np.asarray(foothold_ok(self._seen_now(pts, t_left)), dtype=bool).reshape(-1)
         m = len(fractions) * len(backs)
         if ok.shape != (len(legs) * m,):

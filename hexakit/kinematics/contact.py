@@ -164,21 +164,25 @@ def _facet_one(
     plane), and the first that passes is the facet: the others could not be picked."""
     if not sum(map(abs, x)) + sum(map(abs, y)) + abs(cx) + abs(cy) < 1e100:
         return None  # (then every depth below is finite)
-    found = []  # (−depth, triple number) of every triple with an area
-    for t, i, j, k in _TRIPLE_ROWS:
+    depths = []  # per triple, in triple order: how deep it holds the COM (−inf: no area)
+    for _, i, j, k in _TRIPLE_ROWS:
         x0, y0 = x[i], y[i]
         ax, ay, bx, by = x[j] - x0, y[j] - y0, x[k] - x0, y[k] - y0
         nz = ax * by - ay * bx  # the triangle's doubled area seen from above
-        if abs(nz) > 1e-12:  # else no area: never a facet
+        if abs(nz) > 1e-12:
             # Barycentric coordinates of the COM in the triangle.
             rx, ry = cx - x0, cy - y0
             u = (rx * by - ry * bx) / nz
             v = (ax * ry - ay * rx) / nz
             w = 1.0 - u - v
             depth = u if u < v else v  # min(u, v, w)
-            found.append((-(w if w < depth else depth), t))
-    found.sort()  # the deepest first; of equal depths, the first triple first
-    for _, t in found:
+            depths.append(w if w < depth else depth)
+        else:  # no area: never a facet
+            depths.append(-math.inf)
+    for _ in range(len(depths) - depths.count(-math.inf)):
+        # The deepest not tried yet; of equal depths, the first triple first.
+        t = depths.index(max(depths))
+        depths[t] = -math.inf
         _, i, j, k = _TRIPLE_ROWS[t]
         # The plane z = A·x + B·y + C through the triple (normal a × b).
         x0, y0, z0 = x[i], y[i], z[i]

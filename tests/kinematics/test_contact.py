@@ -171,3 +171,30 @@ def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
         for field, a, b in zip(one._fields, one, batch, strict=True):
             assert np.array_equal(np.asarray(a), np.asarray(b)[0], equal_nan=True), (n, field)
             assert np.shape(a) == np.shape(b)[1:], (n, field)
+
+
+# Points on a coarse grid (equal depths, coplanar and collinear triples: the ties) or
+# anywhere; heights from a few levels (flat ground) or anywhere.
+_xy = st.one_of(st.sampled_from([-0.2, -0.1, 0.0, 0.1, 0.2]), st.floats(-0.3, 0.3))
+_z = st.one_of(st.sampled_from([0.0, 0.0, 0.01, -0.02]), st.floats(-0.05, 0.05))
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    st.lists(st.tuples(_xy, _xy, _z), min_size=6, max_size=6),
+    st.tuples(st.one_of(st.just(0.0), st.floats(-0.3, 0.3)), st.floats(-0.3, 0.3)),
+)
+def test_the_facet_in_plain_floats_is_the_batched_facet_to_the_bit(
+    points: list[tuple[float, float, float]], com: tuple[float, float]
+) -> None:
+    """_facet_one (the one-robot fast path of _rest) picks _facet's facet, bit for bit,
+    or leaves it to _facet (None) only where _facet finds no facet at all."""
+    from hexakit.kinematics.contact import _facet, _facet_one
+
+    x, y, z = zip(*points, strict=True)
+    one = _facet_one(x, y, z, *com)
+    A, B, C = _facet(np.array(points), np.array(com))
+    if one is None:  # no lower facet: _facet's level plane on the lowest foot
+        assert (float(A), float(B), float(C)) == (0.0, 0.0, min(z))
+    else:
+        assert np.array_equal(np.array(one), np.array([A, B, C]))
