@@ -162,8 +162,11 @@ def _body_to_leg(pb: FloatArray, geometry: HexapodGeometry) -> FloatArray:
     mounts, c, s = _mount_terms(geometry)
     d = pb - mounts
     out = np.empty_like(d)
-    out[..., 0] = c * d[..., 0] + s * d[..., 1]
-    out[..., 1] = c * d[..., 1] - s * d[..., 0]
+    x, y = out[..., 0], out[..., 1]
+    np.multiply(c, d[..., 0], out=x)
+    x += s * d[..., 1]  # c·dx + s·dy
+    np.multiply(c, d[..., 1], out=y)
+    y -= s * d[..., 0]  # c·dy − s·dx
     out[..., 2] = d[..., 2]
     return out
 
