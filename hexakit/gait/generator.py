@@ -576,7 +576,7 @@ class GaitGenerator:
         else:
             footprint = feet.copy()
             footprint[:, 2] = under
-            h, roll, pitch = plane_height_roll_pitch(footprint, _ALL_FEET)
+            h, roll, pitch = plane_height_roll_pitch(footprint, _ALL_FEET).tolist()
             if not math.isfinite(h):
                 return tuple(offsets.tolist())
             lim = self.config.max_level_rad
@@ -648,7 +648,7 @@ class GaitGenerator:
 
         # Slew the applied twist toward the (feasible) target.
         lin, ang = c.max_linear_accel_mps2 * dt, c.max_angular_accel_radps2 * dt
-        (vx0, vy0, wz0), (tvx, tvy, twz) = self._twist, target.twist
+        (vx0, vy0, wz0), (tvx, tvy, twz) = self._twist, target.twist.tolist()
         vx, vy, wz = _toward(vx0, tvx, lin), _toward(vy0, tvy, lin), _toward(wz0, twz, ang)
         self._twist = (vx, vy, wz)
         retarget = (vx, vy, wz) != self._touchdown_twist
@@ -663,7 +663,7 @@ class GaitGenerator:
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
         duty, flat = c.table.duty, self._ground_z
         phase, offsets = self.phase, c.table.offsets
-        psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
+        psi = [(phase - offset) % 1.0 for offset in offsets]
         in_swing = [p >= duty for p in psi]
         # Swing progress u of each leg in its swing (0 for the others), plain floats.
         u_all = [
@@ -770,7 +770,7 @@ class GaitGenerator:
         prev_pose = self._pose
         goal = self._pose_goal(target.pose, feet_walk, under)
         rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
-        pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
+        pose = tuple([_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True)])
         margin = math.nan
         if pose != prev_pose:  # a new pose: only with a margin
             margin = float(self._margin(pose, down, feet_walk))
