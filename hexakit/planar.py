@@ -8,8 +8,9 @@ radians). Rotating a vector by θ is
 
 and a point in the body frame is in the world at ``p_world = R(yaw)·p_body + (x, y)``.
 Arrays of points are ``(..., 2)`` and broadcast against poses of shape ``(..., 3)``;
-the scalar forms (:func:`rotate_xy`, :func:`to_world_xy`, :func:`to_body_xy`) are for
-the single points of a controller's decision, where numpy's overhead would dominate.
+the scalar forms (:func:`rotate_xy`, :func:`to_world_xy`, :func:`to_body_xy`, and
+:func:`to_body_xy_many` for a few points and one pose) are for the single points of a
+controller's decision or the gait's six feet, where numpy's overhead would dominate.
 
 >>> [round(v, 12) for v in rotate_xy(1.0, 0.0, math.pi / 2)]
 [0.0, 1.0]

@@ -68,7 +68,7 @@ then applied to first order (its error, the turn squared times a leg's reach, is
 1e-8 m)."""
 
 _TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
-_TRIPLE_ROWS = [(t, *ijk) for t, ijk in enumerate(_TRIPLES.tolist())]  # (t, i, j, k), plain ints
+_TRIPLE_ROWS = [tuple(ijk) for ijk in _TRIPLES.tolist()]  # (i, j, k), plain ints
 _NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])  # the cross product's index cycles
 
 
@@ -165,7 +165,7 @@ def _facet_one(
     if not sum(map(abs, x)) + sum(map(abs, y)) + abs(cx) + abs(cy) < 1e100:
         return None  # (then every depth below is finite)
     depths = []  # per triple, in triple order: how deep it holds the COM (−inf: no area)
-    for _, i, j, k in _TRIPLE_ROWS:
+    for i, j, k in _TRIPLE_ROWS:
         x0, y0 = x[i], y[i]
         ax, ay, bx, by = x[j] - x0, y[j] - y0, x[k] - x0, y[k] - y0
         nz = ax * by - ay * bx  # the triangle's doubled area seen from above
@@ -183,7 +183,7 @@ def _facet_one(
         # The deepest not tried yet; of equal depths, the first triple first.
         t = depths.index(max(depths))
         depths[t] = -math.inf
-        _, i, j, k = _TRIPLE_ROWS[t]
+        i, j, k = _TRIPLE_ROWS[t]
         # The plane z = A·x + B·y + C through the triple (normal a × b).
         x0, y0, z0 = x[i], y[i], z[i]
         ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
