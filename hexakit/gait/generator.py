@@ -105,7 +105,7 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.odometry import plane_height_roll_pitch
 from hexakit.kinematics.support import stability_margin
-from hexakit.planar import to_body, to_body_xy, to_world, to_world_xy
+from hexakit.planar import to_body, to_body_xy_many, to_world, to_world_xy
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -125,10 +125,12 @@ FOOTHOLD_SHORT_M = 0.01
 FOOTHOLD_SAMPLES = 3
 """Points checked along that last stretch of each candidate step."""
 _STROKE_MEMO_SIZE = 4096  # answers of the stroke check kept (then forgotten at once)
-_SWING_U = np.linspace(0.1, 0.9, 9)  # swing progress of the stroke check's swing points
+_SWING_U = np.linspace(0.1, 0.9, 9)[:, None, None]  # the stroke check's swing points' progress
 _FOOTHOLD_BACKS = np.linspace(0.0, FOOTHOLD_SHORT_M, FOOTHOLD_SAMPLES).tolist()
 _FRACTIONS = np.array((1.0, *STEP_SHORTENING))  # the fractions of a step tried, the whole first
 _BACKS = np.array(_FOOTHOLD_BACKS)
+_ALL_FEET = np.ones(6, dtype=bool)  # the levelling plane goes through all six
+_ALL_FEET.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -281,6 +283,10 @@ def lift(u: float | FloatArray, height: float) -> float | FloatArray:
     if isinstance(u, float):
         return height * 0.5 * (1.0 - math.cos(2.0 * math.pi * u))
     return np.asarray(height * 0.5 * (1.0 - np.cos(2.0 * np.pi * u)))
+
+
+_SWING_S = cycloid(_SWING_U)  # the horizontal profile at the stroke check's swing points
+_SWING_U.flags.writeable = _SWING_S.flags.writeable = False
 
 
 @dataclass
@@ -463,10 +469,10 @@ class GaitGenerator:
         stroke[..., :2] = to_body(touchdown[:, :2], moves[:, None, :])  # (7, 6, 2)
         stroke[..., 2] = self._ground_z
         liftoff = stroke[-1]
-        u = _SWING_U[:, None, None]
-        np.add(liftoff, cycloid(u) * (touchdown - liftoff), out=swing)
-        swing[..., 2] = self._ground_z + lift(u[..., 0], h)
-        return self._to_body(points, pose)
+        np.add(liftoff, _SWING_S * (touchdown - liftoff), out=swing)
+        swing[..., 2] = self._ground_z + lift(_SWING_U[..., 0], h)
+        # No pose offset: the walking frame is the body frame (as in _solve).
+        return self._to_body(points, pose) if pose.any() else points
 
     def _stroke_ok(
         self, twist: FloatArray, pose: FloatArray, step_height: float | None = None
@@ -570,7 +576,7 @@ class GaitGenerator:
         else:
             footprint = feet.copy()
             footprint[:, 2] = under
-            h, roll, pitch = plane_height_roll_pitch(footprint, np.ones(6, dtype=bool))
+            h, roll, pitch = plane_height_roll_pitch(footprint, _ALL_FEET).tolist()
             if not math.isfinite(h):
                 return tuple(offsets.tolist())
             lim = self.config.max_level_rad
@@ -636,13 +642,13 @@ class GaitGenerator:
         _check_callable(ground, "ground", "GaitGenerator.step")
         _check_callable(foothold_ok, "foothold_ok", "GaitGenerator.step")
         c = self.config
-        if command != self._target.command:
-            self._set_target(command)
+        if command is not self._target.command and command != self._target.command:
+            self._set_target(command)  # a new command (the same object is the same command)
         target = self._target
 
         # Slew the applied twist toward the (feasible) target.
         lin, ang = c.max_linear_accel_mps2 * dt, c.max_angular_accel_radps2 * dt
-        (vx0, vy0, wz0), (tvx, tvy, twz) = self._twist, target.twist
+        (vx0, vy0, wz0), (tvx, tvy, twz) = self._twist, target.twist.tolist()
         vx, vy, wz = _toward(vx0, tvx, lin), _toward(vy0, tvy, lin), _toward(wz0, twz, ang)
         self._twist = (vx, vy, wz)
         retarget = (vx, vy, wz) != self._touchdown_twist
@@ -657,7 +663,7 @@ class GaitGenerator:
         self.phase = (self.phase + dt / c.cycle_time_s) % 1.0
         duty, flat = c.table.duty, self._ground_z
         phase, offsets = self.phase, c.table.offsets
-        psi = [(phase - offsets[i]) % 1.0 for i in range(6)]
+        psi = [(phase - offset) % 1.0 for offset in offsets]
         in_swing = [p >= duty for p in psi]
         # Swing progress u of each leg in its swing (0 for the others), plain floats.
         u_all = [
@@ -678,6 +684,17 @@ class GaitGenerator:
         # A point of the ground moves in the walking frame opposite the body: it is at
         # to_body(p, d) after the body's displacement d (ground_motion, here point by point).
         moved = twist_displacement(vx, vy, wz, dt)
+        # Each leg has one point of the ground to move so: its foot on the ground (or
+        # in a hollow), or its swing's lift-off point. All six with one rotation.
+        points: list[tuple[float, float]] = []
+        for i, (x, y, _) in enumerate(self._feet):
+            plan = self._plans[i]
+            if self._stance[i] or not in_swing[i]:
+                points.append((x, y))
+            else:
+                assert plan is not None  # a leg in the air has a plan (made at lift-off)
+                points.append((plan.lx, plan.ly))
+        ground_xy = to_body_xy_many(points, moved)
 
         cap = c.max_swing_speed_mps * dt
         feet: list[list[float]] = []
@@ -691,7 +708,7 @@ class GaitGenerator:
             if self._stance[i]:
                 # Stance (or landed early): the foot is fixed on the ground, so in the walking
                 # frame it moves opposite the body: p <- Rz(-θ)·(p - d).
-                x, y = to_body_xy(x, y, moved)
+                x, y = ground_xy[i]
                 feet.append([x, y, z])
                 stance.append(True)
                 swing_s.append(0.0)
@@ -701,7 +718,7 @@ class GaitGenerator:
             if not in_swing[i]:
                 # Swing time is over and the foot is in the air (a hollow): go down, at rest
                 # relative to the ground horizontally.
-                x, y = to_body_xy(x, y, moved)
+                x, y = ground_xy[i]
                 feet.append([x, y, z - c.touchdown_speed_mps * dt])
                 stance.append(False)
                 swing_s.append(1.0)
@@ -716,7 +733,7 @@ class GaitGenerator:
             # The lift-off point is a point of the ground: it moves in the walking frame as
             # a stance foot does, so a shortened step (k < 1) ends between it and the
             # nominal touch-down, and k = 0 puts the foot back where it stood.
-            plan.lx, plan.ly = to_body_xy(plan.lx, plan.ly, moved)
+            plan.lx, plan.ly = ground_xy[i]
             tdx, tdy, _ = touchdown[i]
             tx, ty = plan.lx + plan.k * (tdx - plan.lx), plan.ly + plan.k * (tdy - plan.ly)
             sx, sy = (tx - x) * frac, (ty - y) * frac
@@ -753,7 +770,7 @@ class GaitGenerator:
         prev_pose = self._pose
         goal = self._pose_goal(target.pose, feet_walk, under)
         rates = (c.max_height_rate_mps * dt,) + (c.max_attitude_rate_radps * dt,) * 3
-        pose = tuple(_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True))
+        pose = tuple([_toward(a, b, m) for a, b, m in zip(prev_pose, goal, rates, strict=True)])
         margin = math.nan
         if pose != prev_pose:  # a new pose: only with a margin
             margin = float(self._margin(pose, down, feet_walk))
@@ -872,8 +889,10 @@ class GaitGenerator:
         # the same operations as point by point, without a list of tuples to convert.
         lx, ly, dx, dy, ux, uy = np.array(rows).T[:, :, None, None]
         k, b = _FRACTIONS[:, None], _BACKS[None, :]
-        pts = np.stack((lx + k * dx - b * ux, ly + k * dy - b * uy), axis=-1)
-        pts = pts.reshape(len(legs), -1, 2)  # (legs, fractions × backs, 2)
+        grid = np.empty((len(legs), len(fractions), len(backs), 2))
+        grid[..., 0] = lx + k * dx - b * ux
+        grid[..., 1] = ly + k * dy - b * uy
+        pts = grid.reshape(len(legs), -1, 2)  # (legs, fractions × backs, 2)
         ok = np.asarray(foothold_ok(self._seen_now(pts, t_left)), dtype=bool).reshape(-1)
         m = len(fractions) * len(backs)
         if ok.shape != (len(legs) * m,):

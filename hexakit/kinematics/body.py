@@ -162,8 +162,11 @@ def _body_to_leg(pb: FloatArray, geometry: HexapodGeometry) -> FloatArray:
     mounts, c, s = _mount_terms(geometry)
     d = pb - mounts
     out = np.empty_like(d)
-    out[..., 0] = c * d[..., 0] + s * d[..., 1]
-    out[..., 1] = c * d[..., 1] - s * d[..., 0]
+    x, y = out[..., 0], out[..., 1]
+    np.multiply(c, d[..., 0], out=x)
+    x += s * d[..., 1]  # c·dx + s·dy
+    np.multiply(c, d[..., 1], out=y)
+    y -= s * d[..., 0]  # c·dy − s·dx
     out[..., 2] = d[..., 2]
     return out
 
@@ -189,7 +192,9 @@ def _leg_to_body_points(pl: FloatArray, geometry: HexapodGeometry) -> FloatArray
 
 
 def _leg_to_body(pl: FloatArray, mounts: FloatArray, c: FloatArray, s: FloatArray) -> FloatArray:
-    out = np.empty(np.broadcast_shapes(pl.shape, mounts.shape))
+    """Leg-frame points ``pl`` (..., 6, 3) or (..., 6, k, 3) → body frame; ``mounts``,
+    ``c``, ``s`` shaped to broadcast into ``pl`` (so the result has its shape)."""
+    out = np.empty(pl.shape)
     out[..., 0] = c * pl[..., 0] - s * pl[..., 1]
     out[..., 1] = s * pl[..., 0] + c * pl[..., 1]
     out[..., 2] = pl[..., 2]

@@ -33,6 +33,7 @@ Every function broadcasts over leading axes: feet ``(..., 6, 3)``, poses ``(...,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from itertools import combinations
 from typing import NamedTuple
@@ -67,7 +68,7 @@ then applied to first order (its error, the turn squared times a leg's reach, is
 1e-8 m)."""
 
 _TRIPLES = np.array(list(combinations(range(6), 3)))  # (20, 3): every possible facet
-_TRIPLE_ROWS = [(t, *ijk) for t, ijk in enumerate(_TRIPLES.tolist())]  # (t, i, j, k), plain ints
+_TRIPLE_ROWS = [tuple(ijk) for ijk in _TRIPLES.tolist()]  # (i, j, k), plain ints
 _NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])  # the cross product's index cycles
 
 
@@ -163,22 +164,26 @@ def _facet_one(
     plane), and the first that passes is the facet: the others could not be picked."""
     if not sum(map(abs, x)) + sum(map(abs, y)) + abs(cx) + abs(cy) < 1e100:
         return None  # (then every depth below is finite)
-    found = []  # (−depth, triple number) of every triple with an area
-    for t, i, j, k in _TRIPLE_ROWS:
+    depths = []  # per triple, in triple order: how deep it holds the COM (−inf: no area)
+    for i, j, k in _TRIPLE_ROWS:
         x0, y0 = x[i], y[i]
         ax, ay, bx, by = x[j] - x0, y[j] - y0, x[k] - x0, y[k] - y0
         nz = ax * by - ay * bx  # the triangle's doubled area seen from above
-        if abs(nz) > 1e-12:  # else no area: never a facet
+        if abs(nz) > 1e-12:
             # Barycentric coordinates of the COM in the triangle.
             rx, ry = cx - x0, cy - y0
             u = (rx * by - ry * bx) / nz
             v = (ax * ry - ay * rx) / nz
             w = 1.0 - u - v
             depth = u if u < v else v  # min(u, v, w)
-            found.append((-(w if w < depth else depth), t))
-    found.sort()  # the deepest first; of equal depths, the first triple first
-    for _, t in found:
-        _, i, j, k = _TRIPLE_ROWS[t]
+            depths.append(w if w < depth else depth)
+        else:  # no area: never a facet
+            depths.append(-math.inf)
+    for _ in range(len(depths) - depths.count(-math.inf)):
+        # The deepest not tried yet; of equal depths, the first triple first.
+        t = depths.index(max(depths))
+        depths[t] = -math.inf
+        i, j, k = _TRIPLE_ROWS[t]
         # The plane z = A·x + B·y + C through the triple (normal a × b).
         x0, y0, z0 = x[i], y[i], z[i]
         ax, ay, az = x[j] - x0, y[j] - y0, z[j] - z0
@@ -390,8 +395,8 @@ def _rest_one(
     """:func:`_rest` for one robot (feet (6, 3), pose (3,)), the scalars as plain floats:
     the same operations in the same order, so the same answer to the bit, without
     numpy's cost on arrays of six."""
-    c, s = float(np.cos(pa[2])), float(np.sin(pa[2]))  # _yaw_cs, as floats
-    px, py = float(pa[0]), float(pa[1])
+    px, py, yaw = pa.tolist()
+    c, s = math.cos(yaw), math.sin(yaw)  # _yaw_cs, as floats (math's are numpy's to the bit)
     for i in range(REST_ITERATIONS + 1):
         # The feet in the heading frame (tilted by the roll and pitch, not the yaw).
         R = _rotation_rpy_scalar(float(roll), float(pitch), 0.0)  # rotation_rpy's
@@ -408,11 +413,11 @@ def _rest_one(
         # d = (x, y, z − g): the feet's heights above the ground under them.
         x, y, fz = zip(*fl, strict=True)
         z = [a - b for a, b in zip(fz, gl, strict=False)]
-        com_xy = (R @ com)[:2]
-        cx, cy = float(com_xy[0]), float(com_xy[1])
+        com_h = R @ com  # the COM in the heading frame
+        cx, cy, _ = com_h.tolist()
         abc = _facet_one(x, y, z, cx, cy)
         if abc is None:  # no facet, or NaN: the general rules
-            fA, fB, fC = _facet(np.array([x, y, z]).T, com_xy)
+            fA, fB, fC = _facet(np.array([x, y, z]).T, com_h[:2])
             abc = (float(fA), float(fB), float(fC))
         A, B, C = abc
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
@@ -433,7 +438,7 @@ def _rest_one(
     zm = np.float64(-C)
     if with_margin:  # the COM moves by the turn too
         shift = np.array([A * com[2], B * com[2]])
-        margin = np.asarray(stability_margin(feet_heading[:, :2], support, com_xy + shift))
+        margin = np.asarray(stability_margin(feet_heading[:, :2], support, com_h[:2] + shift))
     else:
         margin = np.array(np.nan)
     return Rest(zm, zm - g[6], roll, pitch, support, margin, g[:6], clear, feet_heading)
