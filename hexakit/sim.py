@@ -412,7 +412,6 @@ class Simulation:
         self.rng = np.random.default_rng(cfg.seed)
         self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena, terrain=sc.terrain)
         self._plate = _plate_corners(self.geometry)
-        self._flat_terrain = isinstance(self.world.terrain, FlatGround)
         self.sensors = ProximitySensors(sc.sensors.mounts(self.geometry), self.rng)
         self._sensor_info = tuple(  # what a controller knows of each sensor (body frame)
             SensorInfo(
@@ -487,7 +486,7 @@ class Simulation:
         (x, y, yaw: world frame). The sensors place a beam at that terrain height +
         the mount's height + this offset, so a body raised onto a bar by its feet
         carries its beams up with it."""
-        if self._flat_terrain:  # FlatGround: z = 0 everywhere
+        if isinstance(self.world.terrain, FlatGround):  # z = 0 everywhere: no call
             return z_m - 0.0 - self.geometry.standing_height
         terrain = float(np.asarray(self.world.terrain.height_at(centre[0], centre[1])))
         return z_m - terrain - self.geometry.standing_height
