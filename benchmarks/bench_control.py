@@ -4,7 +4,7 @@ With the default (tuned) gains and the tripod gait walking forward at 0.1 m/s, w
 stance gravity load on: RMS and maximum tracking error per joint type (goals RMS <= 1 deg,
 max <= 3 deg), the minimum static stability margin over a cycle (goal > 0), and the time
 of one control tick: gait + whole-robot IK + gravity load + PID/servo for all its
-servo periods (goal <= 100 µs on one core). Run:
+servo periods (issue 3's goal <= 100 µs on one core; issue 12's <= 50 µs). Run:
 
     .venv/bin/python benchmarks/bench_control.py
 """
@@ -77,7 +77,8 @@ def main() -> None:
         )
     print(f"  minimum static stability margin: {1000 * margin.min():.1f} mm (goal > 0)")
     print(
-        f"one control tick (gait + IK + load + PID/servo x{SUBSTEPS}): {t_tick * 1e6:.1f} µs (goal <= 100)"
+        f"one control tick (gait + IK + load + PID/servo x{SUBSTEPS}): {t_tick * 1e6:.1f} µs "
+        "(goals: issue 3 <= 100, issue 12 <= 50)"
     )
     print(f"  the same without the gravity load: {t_tick_nl * 1e6:.1f} µs")
     print(
