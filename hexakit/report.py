@@ -206,6 +206,18 @@ def _time(m: dict[str, Any]) -> str:
     return f"{t:.1f} s" if isinstance(t, (int, float)) and math.isfinite(t) else "—"
 
 
+def off_chart(events: Sequence[dict[str, Any]], controller: type[PaperIWA]) -> list[dict[str, Any]]:
+    """The logged changes of ``events`` that are not an arrow of ``controller``'s chart
+    (Fig. 5): neither a row of its ``TRANSITIONS`` (from mode, to mode, rule) nor, for
+    ``iwa``, a change of posture of its ``POSTURES`` (B5: STAND, STEP, CROUCH, which
+    the chart lists beside the modes)."""
+    rows = {(t.from_mode.value, t.to_mode.value, t.rule) for t in controller.TRANSITIONS}
+    rows |= {(a, b, rule) for a, b, rule, _ in getattr(controller, "POSTURES", ())}
+    return [
+        e for e in events if (e["from_mode"], e["to_mode"], rule_of(str(e["cause"]))) not in rows
+    ]
+
+
 def claims(
     runs: dict[tuple[str, str], SceneRun],
     tuning: TuningResult,
@@ -385,11 +397,8 @@ def claims(
     n_events, outside = 0, 0
     for (_, ctrl), run in runs.items():
         if ctrl in ("iwa-paper", "iwa"):
-            cls = PaperIWA if ctrl == "iwa-paper" else IWA
-            rows = {(t.from_mode.value, t.to_mode.value, t.rule) for t in cls.TRANSITIONS}
-            for e in run.events:
-                n_events += 1
-                outside += (e["from_mode"], e["to_mode"], rule_of(str(e["cause"]))) not in rows
+            n_events += len(run.events)
+            outside += len(off_chart(run.events, PaperIWA if ctrl == "iwa-paper" else IWA))
     out.append(
         Claim(
             "Fig. 5",

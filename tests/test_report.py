@@ -8,8 +8,10 @@ from pathlib import Path
 import pytest
 
 from hexakit import cli
+from hexakit.iwa.algorithm import IWA
+from hexakit.iwa.paper import PaperIWA
 from hexakit.iwa.registry import controller_names
-from hexakit.report import IMAGES, SCENES, escape_time_s, make_report, mirrored
+from hexakit.report import IMAGES, SCENES, escape_time_s, make_report, mirrored, off_chart
 from hexakit.sim import Simulation, controller_for
 from hexakit.world import load_scenario
 
@@ -96,3 +98,17 @@ def test_bad_seed_or_jobs_are_refused(tmp_path: Path) -> None:
         make_report(tmp_path, quick=True, seed=-1)
     with pytest.raises(InputError, match="jobs"):
         make_report(tmp_path, quick=True, jobs=0)
+
+
+def test_every_logged_change_of_multi_is_an_arrow_of_the_chart() -> None:
+    """Fig. 5's check: iwa's B5 changes of posture (STAND → STEP over multi's bar) are
+    arrows of its chart (listed beside the modes), as its mode changes are; a change no
+    table has is caught."""
+    sc = load_scenario("multi")
+    events = Simulation(sc, controller_for(sc, "iwa")).run().events
+    assert any(e["cause"].startswith("B5") for e in events)  # the bar is stepped over
+    assert off_chart(events, IWA) == []
+    forged = {"from_mode": "REVERSE", "to_mode": "SIDESTEP_LEFT", "cause": "R3: forged"}
+    assert off_chart([*events, forged], IWA) == [forged]
+    posture = next(e for e in events if e["cause"].startswith("B5"))
+    assert off_chart([posture], PaperIWA) == [posture]  # the paper's IWA has no B5
