@@ -157,8 +157,8 @@ def make_tasks(
     """Every controller (at every grid point of ``sweeps``) on every field.
 
     The random fields are ``random:seed`` .. ``random:seed+fields-1``; ``scenes`` are
-    scenario files or built-in names. Controller names and swept keys are checked now,
-    before anything runs.
+    scenario files or built-in names. Controller names, swept keys and the scenes (each
+    loaded) are checked now, before anything runs or is written.
     """
     from hexakit.iwa.registry import make_params
 
@@ -176,6 +176,10 @@ def make_tasks(
     field_names = [f"random:{seed + i}" for i in range(fields)] + list(scenes)
     if not field_names:
         raise InputError("bench: no fields to run (give --fields N and/or --scenes)")
+    from hexakit.sim import load
+
+    for scene in scenes:  # a scene that does not load is refused before anything runs
+        load(scene)
     return [Task(c, p, f) for c in controllers for p in grid for f in field_names]
 
 
@@ -299,19 +303,22 @@ def run_arena(
 
     ``executor``: any ``concurrent.futures`` executor (e.g. a Dask client's); default a
     process pool of ``jobs`` workers (default: the number of cores). ``resume`` keeps
-    the rows already in ``runs.csv`` and runs only the missing tasks; without it an
-    existing ``runs.csv`` is replaced. ``progress(done, total)`` is called per run.
+    every row already in ``runs.csv`` (those of other tasks too: another controller's,
+    another field's) and runs only the missing tasks; without it an existing
+    ``runs.csv`` is replaced. The rows returned are those of ``tasks`` (what the summary
+    describes). ``progress(done, total)`` is called per run.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     runs_path = out / "runs.csv"
     wanted = {t.task_id for t in tasks}
-    kept = [r for r in read_runs(runs_path) if r["task_id"] in wanted] if resume else []
+    old = read_runs(runs_path) if resume else []
+    kept = [r for r in old if r["task_id"] in wanted]
     done = {r["task_id"] for r in kept}
     todo = [t for t in tasks if t.task_id not in done]
-    # runs.csv anew, whole (rows of other tasks, or one cut by a kill, are dropped),
-    # replacing the old file in one rename so that a kill now loses nothing.
-    data = _csv_text([_HEADER, *kept])
+    # runs.csv anew, whole (a row cut by a kill is dropped; with resume every whole row
+    # stays), replacing the old file in one rename so that a kill now loses nothing.
+    data = _csv_text([_HEADER, *old])
 
     def write_kept(fh: IO[bytes]) -> None:
         fh.write(data)

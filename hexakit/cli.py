@@ -893,7 +893,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p_bench.add_argument("--out", default="bench", help="output folder")
     p_bench.add_argument(
-        "--resume", action="store_true", help="keep the runs already in OUT/runs.csv"
+        "--resume",
+        action="store_true",
+        help="keep every run already in OUT/runs.csv and run only the missing tasks",
     )
     p_bench.set_defaults(run=_bench)
 

@@ -101,6 +101,34 @@ def test_rows_are_the_same_on_one_or_two_processes_and_resume_skips(
     assert len(rows) == 6 and len({r["task_id"] for r in rows}) == 6
 
 
+def test_resume_with_other_tasks_keeps_every_row_of_the_file(
+    tmp_path: Path, scenes: list[str]
+) -> None:
+    """A second battery with --resume (another controller) adds its rows: the first
+    battery's rows stay in runs.csv, untouched; the rows returned are the second's."""
+    out = tmp_path / "b"
+    first = arena.run_arena(arena.make_tasks(["go-to-goal"], scenes=scenes), out, jobs=1)
+    second = arena.run_arena(arena.make_tasks(["iwa"], scenes=scenes), out, jobs=1, resume=True)
+    assert {r["controller"] for r in second} == {"iwa"} and len(second) == 3
+    on_disk = arena.read_runs(out / "runs.csv")
+    assert results(on_disk) == results(first + second)
+    before = {r["task_id"]: r for r in first}
+    assert all(r == before[r["task_id"]] for r in on_disk if r["controller"] == "go-to-goal")
+
+
+def test_a_scene_that_does_not_load_is_refused_before_anything_is_written(
+    tmp_path: Path, scenes: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "bad"\nduration_s = -1.0\n')
+    out = tmp_path / "out"
+    argv = ["bench", "--controllers", "iwa", "--scenes", scenes[0], str(bad), "--out", str(out)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "bad.toml" in err
+    assert not (out / "runs.csv").exists()
+
+
 def test_bench_writes_the_table_and_figures(
     tmp_path: Path, scenes: list[str], capsys: pytest.CaptureFixture[str]
 ) -> None:
