@@ -19,9 +19,8 @@ def test_there_are_tutorials() -> None:
 
 @pytest.mark.parametrize("path", TUTORIALS, ids=lambda p: p.stem)
 def test_tutorial_runs(path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    cwd, out = tmp_path / "cwd", tmp_path / "out"
+    cwd, out = tmp_path / "cwd", tmp_path / "out" / "not made yet"  # the tutorial makes it
     cwd.mkdir()
-    out.mkdir()
     monkeypatch.chdir(cwd)
     monkeypatch.setenv("MPLBACKEND", "Agg")
     monkeypatch.setenv("HEXAKIT_TUTORIAL_QUICK", "1")

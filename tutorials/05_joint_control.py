@@ -39,6 +39,7 @@ from hexakit.geometry import JOINT_NAMES, phantomx
 # Every file this tutorial writes goes under OUT: $HEXAKIT_TUTORIAL_OUT, or a new
 # temporary folder (printed), never the folder you run it from.
 OUT = Path(os.environ.get("HEXAKIT_TUTORIAL_OUT") or tempfile.mkdtemp(prefix="hexakit-tutorial-"))
+OUT.mkdir(parents=True, exist_ok=True)  # $HEXAKIT_TUTORIAL_OUT may name a folder not made yet
 print("writing figures to", OUT)
 
 robot = phantomx()

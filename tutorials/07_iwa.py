@@ -38,6 +38,7 @@ from hexakit.world import load_scenario, parse_scenario
 from hexakit.world.fields import random_field
 
 OUT = Path(os.environ.get("HEXAKIT_TUTORIAL_OUT") or tempfile.mkdtemp(prefix="hexakit-tutorial-"))
+OUT.mkdir(parents=True, exist_ok=True)  # $HEXAKIT_TUTORIAL_OUT may name a folder not made yet
 QUICK = os.environ.get("HEXAKIT_TUTORIAL_QUICK") == "1"  # the test suite's short version
 
 p = PaperIWA().params

@@ -43,6 +43,7 @@ from hexakit.sim import Simulation, controller_for, metrics
 from hexakit.world import load_scenario
 
 OUT = Path(os.environ.get("HEXAKIT_TUTORIAL_OUT") or tempfile.mkdtemp(prefix="hexakit-tutorial-"))
+OUT.mkdir(parents=True, exist_ok=True)  # $HEXAKIT_TUTORIAL_OUT may name a folder not made yet
 
 
 @dataclasses.dataclass(frozen=True)

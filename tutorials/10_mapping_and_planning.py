@@ -37,6 +37,7 @@ from hexakit.sim import Simulation, metrics
 from hexakit.world import parse_scenario
 
 OUT = Path(os.environ.get("HEXAKIT_TUTORIAL_OUT") or tempfile.mkdtemp(prefix="hexakit-tutorial-"))
+OUT.mkdir(parents=True, exist_ok=True)  # $HEXAKIT_TUTORIAL_OUT may name a folder not made yet
 QUICK = bool(os.environ.get("HEXAKIT_TUTORIAL_QUICK"))
 
 # %% [markdown]
@@ -164,5 +165,8 @@ if not QUICK:
     print(
         f"IWA: reached {iwa['reached_goal']} in {iwa['time_to_goal_s']} s, path {iwa['path_length_m']:.2f} m"
     )
-print(f"navigator: path {m['path_length_m']:.2f} m, {nav.replans} replans")
+print(
+    f"navigator: reached {m['reached_goal']} in {m['time_to_goal_s']} s, "
+    f"path {m['path_length_m']:.2f} m, {nav.replans} replans"
+)
 print("figures in", OUT)

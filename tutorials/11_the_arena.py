@@ -38,6 +38,7 @@ QUICK = os.environ.get("HEXAKIT_TUTORIAL_QUICK") == "1"  # the test suite's shor
 # Every file this tutorial writes goes under OUT: $HEXAKIT_TUTORIAL_OUT, or a new
 # temporary folder (never the current one).
 OUT = Path(os.environ.get("HEXAKIT_TUTORIAL_OUT") or tempfile.mkdtemp(prefix="hexakit-tutorial-"))
+OUT.mkdir(parents=True, exist_ok=True)  # $HEXAKIT_TUTORIAL_OUT may name a folder not made yet
 print("writing under", OUT)
 
 # %% [markdown]
