@@ -38,13 +38,14 @@ Metres and seconds; degrees at this edge only (``heading_deg``, ``yaw_deg``,
     points = [[3.0, -1.0], [3.4, -1.0], [3.2, -0.6]]
     height = 0.3
 
-Optional tables (every key optional, defaults shown):
+Optional tables (absent: none; within a table every key optional, defaults shown,
+except ``[arena]``'s four bounds, which are required when the table is given):
 
-    [arena]                 # walls around a rectangle
-    x_min = -1.0
-    x_max = 5.0
-    y_min = -2.0
-    y_max = 2.0
+    [arena]                 # walls around a rectangle (x_min < x_max, y_min < y_max)
+    x_min = -1.0            # required
+    x_max = 5.0             # required
+    y_min = -2.0            # required
+    y_max = 2.0             # required
     height = 0.5
 
     [gait]
@@ -90,6 +91,11 @@ off in a scene of walls standing on flat ground, where the height beams would se
 same faces at the same distances as the level ones (the paper's scenes run the same with
 them) and only cost rays. ``true`` or ``false`` says so whatever the scene.
 
+The start and the goal must be clear of every obstacle the standing robot would meet
+there: one low enough to stand on (:data:`~hexakit.world.world.STANDABLE_MAX_M`, the
+world's ground) or whose bottom is above the robot is allowed under either, and the
+robot's circle at the start must touch no other.
+
 Loading validates everything and raises :class:`ScenarioError` naming the file, the key
 and what is allowed. Numbers must be finite and physical: coordinates within ±10 km,
 sizes up to 1 km, headings within ±360°, durations up to a day (the ``MAX_*`` constants
@@ -101,6 +107,7 @@ from __future__ import annotations
 
 import dataclasses
 import errno
+import functools
 import math
 import os
 import stat
@@ -130,7 +137,7 @@ from hexakit.world.sensors import (
     side_extras,
 )
 from hexakit.world.terrain import FlatGround, Terrain, terrain_from_table
-from hexakit.world.world import ARENA_WALL_HALF_M, Arena
+from hexakit.world.world import ARENA_WALL_HALF_M, STANDABLE_MAX_M, Arena
 
 BUILTIN_SCENARIOS = (
     "front",
@@ -392,6 +399,35 @@ def _obstacle(r: TableReader) -> Obstacle:
     return ob
 
 
+def _standing_band(ground_z: float) -> tuple[float, float]:
+    """The z-extent (low, high), m, world frame, of the PhantomX standing level on
+    ground at ``ground_z``: its body at the standing height with the neutral legs
+    (:func:`hexakit.sim.body_band`)."""
+    low, high = _standing_band_flat()
+    return ground_z + low, ground_z + high
+
+
+@functools.lru_cache(maxsize=1)
+def _standing_band_flat() -> tuple[float, float]:
+    """:func:`_standing_band` at ground z = 0 (made once)."""
+    from hexakit.geometry import phantomx
+    from hexakit.kinematics.body import neutral_feet, robot_ik, robot_points
+    from hexakit.sim import body_band
+
+    robot = phantomx()
+    points = robot_points(robot_ik(neutral_feet(robot), robot), robot)
+    return body_band(robot, robot.standing_height, 0.0, 0.0, points)
+
+
+def _meets(ob: Obstacle, ground_z: float, robot_high_z: float) -> bool:
+    """Whether a robot standing on ground at ``ground_z`` (m) meets obstacle ``ob`` where
+    they overlap seen from above: not when ``ob`` is ground to stand on (the world's
+    rule, :data:`~hexakit.world.world.STANDABLE_MAX_M`) nor when its bottom is above
+    the robot's top ``robot_high_z`` (m)."""
+    standable = ob.z_min <= ground_z and ob.height - ground_z <= STANDABLE_MAX_M
+    return not (standable or ob.z_min > robot_high_z)
+
+
 def parse_scenario(
     text: str, source: str = "<memory>", robot_radius_m: float | None = None
 ) -> Scenario:
@@ -533,20 +569,29 @@ def parse_scenario(
                 f"{source}: at the start the robot (radius {robot_radius_m:.3f} m) overlaps "
                 f"the arena wall ({gap:.3f} m from the start); move the start or the wall"
             )
-    for i, ob in enumerate(obstacles):
-        if distance_to(ob, start[:2]) <= 0:
-            raise ScenarioError(
-                f"{source}: the start ({start[0]}, {start[1]}) is inside obstacles[{i}]"
+    for label, (px, py) in (("start", start[:2]), ("goal", goal[:2])):
+        ground = float(np.asarray(terrain.height_at(px, py)))  # m, world z
+        high = _standing_band(ground)[1]
+        for i, ob in enumerate(obstacles):
+            if not _meets(ob, ground, high):  # ground to stand on, or wholly above the robot
+                continue
+            where = (
+                f"obstacles[{i}] (z {ob.z_min:g} to {ob.height:g} m; the robot standing "
+                f"there reaches z {high:.3f} m)"
             )
-        if distance_to(ob, start[:2]) < robot_radius_m:
-            raise ScenarioError(
-                f"{source}: at the start the robot (radius {robot_radius_m:.3f} m) overlaps "
-                f"obstacles[{i}]; move the start or the obstacle"
+            allowed = (
+                f"allowed: an obstacle at most {STANDABLE_MAX_M:g} m tall to stand on, or "
+                f"one whose bottom is above the robot; move the {label} or the obstacle"
             )
-        if distance_to(ob, goal[:2]) <= 0:
-            raise ScenarioError(
-                f"{source}: the goal ({goal[0]}, {goal[1]}) is inside obstacles[{i}]"
-            )
+            if distance_to(ob, (px, py)) <= 0:
+                raise ScenarioError(
+                    f"{source}: the {label} ({px}, {py}) is inside {where}; {allowed}"
+                )
+            if label == "start" and distance_to(ob, (px, py)) < robot_radius_m:
+                raise ScenarioError(
+                    f"{source}: at the start the robot (radius {robot_radius_m:.3f} m) "
+                    f"overlaps {where}; {allowed}"
+                )
     return Scenario(
         name,
         duration,

@@ -229,3 +229,58 @@ def test_bad_side_beam_keys_are_refused(sensors: str, message: str) -> None:
 def test_the_side_beam_heights_are_read() -> None:
     sc = parse_scenario(GOOD + "[sensors]\nextra_sides = true\nside_foot_m = 0.05\n", "s.toml")
     assert sc.sensors.side_foot_m == 0.05 and sc.sensors.side_crouch_m == 0.16
+
+
+HEIGHTS_AT_THE_ENDS = """
+name = "heights at the ends"
+duration_s = 30.0
+[start]
+x = 0.0
+y = 0.0
+[goal]
+x = 1.0
+y = 0.0
+[[obstacles]]
+kind = "box"
+x = {x}
+y = 0.0
+width = 0.4
+depth = 0.4
+z_min = {z_min}
+height = {height}
+"""
+
+
+@pytest.mark.parametrize(
+    ("x", "z_min", "height"),
+    [
+        (0.0, 0.0, 0.02),  # a plate under the start: ground to stand on
+        (0.0, 0.3, 0.5),  # a table top over the start, above the robot
+        (1.0, 0.3, 0.5),  # the goal under a table top
+        (1.0, 0.0, 0.025),  # the goal on a plate
+    ],
+)
+def test_a_start_or_goal_may_be_under_or_on_what_the_robot_does_not_meet(
+    x: float, z_min: float, height: float
+) -> None:
+    """The start and goal checks read heights as the world does: an obstacle low enough
+    to stand on is ground, one whose bottom is above the standing robot is no obstacle
+    there; the robot then walks from such a start to such a goal without a collision."""
+    from hexakit.sim import Simulation
+
+    sc = parse_scenario(HEIGHTS_AT_THE_ENDS.format(x=x, z_min=z_min, height=height), "h.toml")
+    log = Simulation(sc).run()
+    assert log.reached_goal and len(log.collisions) == 0
+
+
+@pytest.mark.parametrize(("x", "z_min", "height"), [(0.0, 0.0, 0.05), (1.0, 0.1, 0.5)])
+def test_a_start_or_goal_in_what_the_robot_meets_is_refused_saying_what_is_allowed(
+    x: float, z_min: float, height: float
+) -> None:
+    """A 5 cm block (not ground, met by the legs) or a slab from 0.1 m (met by the body)."""
+    text = HEIGHTS_AT_THE_ENDS.format(x=x, z_min=z_min, height=height)
+    label = "start" if x == 0.0 else "goal"
+    with pytest.raises(ScenarioError, match=rf"^h\.toml: the {label} .* is inside obstacles\[0\]"):
+        parse_scenario(text, "h.toml")
+    with pytest.raises(ScenarioError, match=r"allowed: an obstacle at most 0.03 m tall"):
+        parse_scenario(text, "h.toml")
