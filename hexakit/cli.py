@@ -387,6 +387,10 @@ def _run(args: argparse.Namespace) -> str:
     outputs = {
         flag: output_file(p, flag) for flag, p in (("--log", args.log), ("--csv", args.csv)) if p
     }
+    if args.log and os.path.splitext(args.log)[1].lower() != ".npz":
+        raise InputError(
+            f"run: --log must end in .npz (a log is a NumPy .npz archive), got {shown(args.log)!r}"
+        )
     inputs = [("SCENARIO", args.scenario), ("--from-log", args.from_log)]
     _refuse_same_files(outputs, [(k, v) for k, v in inputs if v not in (None, "-")])
     original: SimLog | None = None
@@ -968,6 +972,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p_board.add_argument("--controller", default=None, choices=controllers, help=ctrl_help)
     p_board.set_defaults(run=_board)
+    parser.set_defaults(commands=tuple(sub.choices))  # for the one-line error of a bare call
     return parser
 
 
@@ -1000,9 +1005,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(raw)
         args.argv_shown = raw[1:] if raw and raw[0] == "bench" else raw
         if getattr(args, "run", None) is None:
-            if sys.stderr is not None:
-                sys.stderr.write(parser.format_usage())
-            _say("hexakit: error: give a COMMAND (hexakit --help lists them)")
+            commands = ", ".join(parser.get_default("commands"))
+            _say(f"hexakit: error: give a COMMAND, one of {commands} (hexakit --help says more)")
             return EXIT_USAGE
         run: Callable[[argparse.Namespace], str] = args.run
         try:

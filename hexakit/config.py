@@ -46,8 +46,10 @@ def load_toml(text: str, source: str, error: type[HexakitError] = ScenarioError)
 
 
 def describe(value: object, limit: int = 60) -> str:
-    """``repr(value)``, cut to ``limit`` characters, for error messages."""
-    text = repr(value)
+    """``value`` for an error message, cut to ``limit`` characters: as TOML spells it
+    for a boolean (``true``, ``false``: the files and ``--param`` are TOML), else its
+    ``repr``."""
+    text = ("true" if value else "false") if isinstance(value, bool) else repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
@@ -227,6 +229,12 @@ def read_dataclass(cls: type[T], reader: TableReader, skip: tuple[str, ...] = ()
     try:
         return cls(**values)
     except InputError as exc:
+        # The dataclass names a field "Owner.key must ...": name it as the table does
+        # ("controller.key"), as the type checks above do; any other message as it is.
+        owner, dot, rest = str(exc).partition(".")
+        key, _, tail = rest.partition(" ")
+        if dot and owner.isidentifier() and key in names:
+            raise reader.error(f"{reader.source}: {reader.key_name(key)} {tail}") from None
         raise reader.error(f"{reader.source}: [{reader.where or 'settings'}] {exc}") from None
 
 

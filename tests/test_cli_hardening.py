@@ -107,6 +107,15 @@ def test_a_missing_folder_is_refused_before_running(
     one_error_line(capsys, flag, str(bad), "does not exist")
 
 
+def test_a_log_must_be_named_npz(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], no_simulation: None
+) -> None:
+    bad = tmp_path / "run.txt"
+    assert main(["run", str(scene(tmp_path)), "--log", str(bad)]) == 2
+    one_error_line(capsys, "--log must end in .npz", str(bad))
+    assert not bad.exists()
+
+
 def test_a_loop_of_links_is_refused(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], no_simulation: None
 ) -> None:
@@ -366,7 +375,8 @@ def test_bare_command_prints_usage_and_help_shows_defaults(
 ) -> None:
     assert main([]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("usage: hexakit") and "give a COMMAND" in err
+    assert len(err.splitlines()) == 1 and err.startswith("hexakit: error: give a COMMAND")
+    assert "run, " in err and "bench" in err  # the commands, named
     with pytest.raises(SystemExit):
         main(["run", "--help"])
     out = capsys.readouterr().out

@@ -94,3 +94,18 @@ def test_every_controller_walks_at_the_one_set_of_default_speeds() -> None:
         for f in dataclasses.fields(p):
             if f.name in names:
                 assert getattr(p, f.name) == getattr(WALKING, f.name), (name, f.name)
+
+
+def test_a_parameter_is_named_one_way_in_every_refusal() -> None:
+    """A range check of the dataclass and a type check of the table name the key alike
+    (``controller.speed_mps``), and a flag is spelled as TOML spells it."""
+    from hexakit.iwa.registry import make_params
+
+    with pytest.raises(InputError, match=r"^f\.toml: controller\.speed_mps must be a positive"):
+        make_params("iwa", {"speed_mps": -1.0}, "f.toml")
+    with pytest.raises(InputError, match=r"^f\.toml: controller\.speed_mps must be a finite"):
+        make_params("iwa", {"speed_mps": "fast"}, "f.toml")
+    with pytest.raises(
+        InputError, match=r"controller\.speed_mps must be a finite number, got true"
+    ):
+        make_params("iwa", {"speed_mps": True}, "f.toml")

@@ -121,7 +121,7 @@ def test_a_file_loads(tmp_path: Path) -> None:
         (("[goal]", "[gaol]"), r"the table \[goal\] is required"),
         (
             ("height = 0.3", "height = true"),
-            r"obstacles\[0\].height must be a finite number, got True",
+            r"obstacles\[0\].height must be a finite number, got true",
         ),
         (('name = "my field"', 'name = "my field'), r"not valid TOML"),
     ],
