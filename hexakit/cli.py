@@ -665,9 +665,10 @@ def _animate(args: argparse.Namespace) -> str:
         still=args.still,
         show_map=args.map,
     )
+    still = "" if args.still is None else f"\nwrote {shown(args.still, 200)}: its middle frame"
     return (
         f"wrote {shown(args.out, 200)}: {n} frames ({log.t[-1]:.1f} s simulated, "
-        f"{args.speedup:g}x at {args.fps} fps)"
+        f"{args.speedup:g}x at {args.fps} fps){still}"
     )
 
 

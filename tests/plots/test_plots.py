@@ -166,15 +166,15 @@ def test_cli_figures_writes_every_file(tmp_path: Path) -> None:
 def test_cli_animate_and_bad_output(tmp_path: Path) -> None:
     from PIL import Image
 
-    out = tmp_path / "front.gif"
+    out, still = tmp_path / "front.gif", tmp_path / "still.png"
+    argv = ["animate", "front", str(out), "--duration", "2", "--still", str(still)]
     proc = subprocess.run(
-        [sys.executable, "-m", "hexakit.cli", "animate", "front", str(out), "--duration", "2"],
-        capture_output=True,
-        text=True,
-        check=False,
+        [sys.executable, "-m", "hexakit.cli", *argv], capture_output=True, text=True, check=False
     )
     assert proc.returncode == 0, proc.stderr
     assert Image.open(out).n_frames == 5
+    assert Image.open(still).format == "PNG"
+    assert f"wrote {still}: its middle frame" in proc.stdout  # the still is reported too
     bad = subprocess.run(
         [sys.executable, "-m", "hexakit.cli", "animate", "front", str(tmp_path / "x.avi")],
         capture_output=True,
