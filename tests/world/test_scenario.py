@@ -282,5 +282,8 @@ def test_a_start_or_goal_in_what_the_robot_meets_is_refused_saying_what_is_allow
     label = "start" if x == 0.0 else "goal"
     with pytest.raises(ScenarioError, match=rf"^h\.toml: the {label} .* is inside obstacles\[0\]"):
         parse_scenario(text, "h.toml")
-    with pytest.raises(ScenarioError, match=r"allowed: an obstacle at most 0.03 m tall"):
+    from hexakit.world.world import STANDABLE_MAX_M
+
+    allowed = rf"allowed: an obstacle at most {STANDABLE_MAX_M:g} m tall"
+    with pytest.raises(ScenarioError, match=allowed):
         parse_scenario(text, "h.toml")
