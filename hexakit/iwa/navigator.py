@@ -2,16 +2,22 @@
 
 Each observation, in this order (:meth:`Navigator.decide`):
 
-  M   **Map.** Every sensor's reading goes into an occupancy grid in the world frame by
-      the sonar cone model (:mod:`hexakit.mapping.cones`): free up to the reading across
-      the cone, one hit shared on the cone's arc.
+  M   **Map.** Every planar sensor's reading goes into an occupancy grid in the world
+      frame by the sonar cone model (:mod:`hexakit.mapping.cones`): free up to the
+      reading across the cone, one hit shared on the cone's arc. With height beams
+      (``[sensors] extra_front``, ``extra_sides``) the reading is what the standing
+      robot would meet (:func:`blocking_view`): rising ground, which the level sensors
+      meet as a wall, is no hit (:func:`~hexakit.iwa.heights.assess`'s ground test on
+      the beams of the sensor's mount); a box below them or an overhang above them,
+      which the height beams on the mount see, is.
   P   **Plan.** The grid, inflated by the robot's radius plus a margin, is a cost map
       (free 1, unknown ``unknown_cost``, near an obstacle impassable). D* Lite keeps the
       cheapest path from the robot's cell to the goal's. The map's changes reach the
       planner every ``replan_period_s``, or at once when a cell of the current path has
       become impassable; D* Lite repairs its search instead of starting again.
   S   **Safety first** (the IWA's reactive rules, thresholds from
-      :class:`~hexakit.iwa.algorithm.IWAParams`; they always win over the plan):
+      :class:`~hexakit.iwa.algorithm.IWAParams`; they always win over the plan; on the
+      readings the map takes, :func:`blocking_view`):
 
       S1  front < Dcr: walk backward (if the rear side sensors are clear; else S2).
                                                                           → REVERSE
@@ -47,13 +53,16 @@ from hexakit.errors import InputError
 from hexakit.gait.command import MotionCommand
 from hexakit.iwa.algorithm import IWAParams
 from hexakit.iwa.goal import clip, goal_distance
-from hexakit.iwa.interface import Observation
+from hexakit.iwa.heights import Beam, HeightParams, assess
+from hexakit.iwa.interface import Observation, SensorInfo, per_layout
 from hexakit.mapping.cones import SensorCone, update_from_readings
 from hexakit.mapping.grid import MapSnapshot, OccupancyGrid, SensorModel
 from hexakit.mapping.planning import CostMap, DStarLite, Plan
 
 _IWA = IWAParams()
+_HEIGHTS = HeightParams()
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
 
 
 class Mode(enum.Enum):
@@ -169,6 +178,110 @@ class NavigatorParams:
             )
 
 
+class Column(NamedTuple):
+    """One planar sensor and the height beams on its mount that look where it looks
+    (``front`` with ``front_low`` ... ``front_up``; ``R1`` with ``R1_foot``, ``R1_crouch``),
+    as indices into the observation's sensors."""
+
+    planar: int
+    """The planar sensor."""
+    level: tuple[int, ...]
+    """Its level beams, itself included: each hit is something the standing robot meets."""
+    beams: tuple[int, ...]
+    """Every beam of the column, the tilted ones too (what tells ground from obstacle)."""
+
+
+@per_layout
+def sensor_columns(
+    sensors: tuple[SensorInfo, ...],
+) -> tuple[tuple[Column, ...], HeightParams]:
+    """The :class:`Column` of every planar sensor among ``sensors`` (in their order), and
+    the height settings the ground test uses on them: :class:`~hexakit.iwa.heights.
+    HeightParams`' own, looking as far as the beams see (the map keeps what is far)."""
+    columns = []
+    for i, s in enumerate(sensors):
+        if not s.planar:
+            continue
+        beams = tuple(
+            j
+            for j, b in enumerate(sensors)
+            if j == i
+            or (
+                not b.planar
+                and math.isclose(b.x_m, s.x_m, abs_tol=1e-9)
+                and math.isclose(b.y_m, s.y_m, abs_tol=1e-9)
+                and abs(math.remainder(b.bearing_rad - s.bearing_rad, math.tau)) < 1e-9
+            )
+        )
+        level = tuple(j for j in beams if abs(sensors[j].tilt_rad) < 1e-9)
+        columns.append(Column(i, level, beams))
+    far = max((s.range_m for s in sensors), default=1.0)
+    return tuple(columns), dataclasses.replace(_HEIGHTS, look_ahead_m=far)
+
+
+class BlockingView(NamedTuple):
+    """What the planar sensors' readings say the standing robot would meet
+    (:func:`blocking_view`), one entry per planar sensor, in their order."""
+
+    seen: Observation
+    """The planar sensors with the readings the safety rules act on (m): an obstacle's
+    distance, or the range (nothing, or rising ground)."""
+    map_m: FloatArray
+    """(n,) m: how far each sensor's cone is free, for the map."""
+    hits: BoolArray | None
+    """(n,) whether an obstacle ends it (on the map's arc at ``map_m``); None: every
+    reading below its range is a hit (no height beams)."""
+
+
+def blocking_view(obs: Observation) -> BlockingView:
+    """Each planar sensor's reading as the standing robot meets it (:class:`BlockingView`).
+
+    Without height beams the readings are the planar sensors' own. With them, each
+    planar sensor's :class:`Column` decides:
+
+    - its beams see rising ground (:func:`~hexakit.iwa.heights.assess` finds
+      ``ground``: the hits rise with their height, no steeper than ``max_slope_deg``):
+      not an obstacle. The map takes the cone as free up to the sensor's own reading,
+      with no hit (the ground it met is walked on, what is beyond is not known); the
+      safety rules read the range.
+    - else: the nearest hit of its level beams (``front_foot`` at 0.04 m sees a 6 cm box
+      the sensor at 0.10 m misses, ``front_high`` a table top from 0.163 m, ``R2_foot`` a
+      9 cm bar beside the robot) is the reading, an obstacle's when below the range;
+      but a height beam's hit farther than ``look_ahead_m`` (HeightParams', 0.6 m: what
+      the IWA does not act on yet either) from the mount, the sensor itself seeing
+      nothing nearer, is not known yet to be an obstacle: one beam's hit far off may be
+      ground rising a few centimetres (a gentle ramp, seen by ``front_foot`` before
+      ``front_low`` meets it). The map takes it as free up to it, with no hit, until the
+      robot is near enough to tell.
+    """
+    planar = obs.planar()
+    if not obs.has_height_beams():
+        return BlockingView(planar, planar.distances, None)
+    columns, heights = sensor_columns(obs.sensors)
+    readings: list[float] = np.asarray(obs.distances, dtype=np.float64).tolist()
+    sensors = obs.sensors
+    seen, free, hits = [], [], []
+    for col in columns:
+        own, rng = readings[col.planar], sensors[col.planar].range_m
+        nearest = min(readings[j] for j in col.level)
+        if nearest < rng - 1e-6:
+            beams = [
+                Beam(b.name, 0.0, b.height_m, b.tilt_rad, b.range_m, readings[j])
+                for j, b in ((j, sensors[j]) for j in col.beams)
+            ]
+            if assess(beams, heights).kind == "ground":
+                seen.append(rng)
+                free.append(own)
+                hits.append(False)
+                continue
+        known = own <= nearest or nearest <= _HEIGHTS.look_ahead_m
+        seen.append(nearest if known else rng)
+        free.append(nearest)
+        hits.append(known and nearest < rng - 1e-6)
+    view = dataclasses.replace(planar, distances=np.array(seen, dtype=np.float64))
+    return BlockingView(view, np.array(free, dtype=np.float64), np.array(hits, dtype=bool))
+
+
 def _wrap(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
 
@@ -244,13 +357,14 @@ class Navigator:
     def decide(self, obs: Observation) -> MotionCommand:
         """M, P, S, T of the module docstring for one observation."""
         p = self.params
-        self._map(obs)
+        view = blocking_view(obs)
+        self._map(obs, view)
         self._replan(obs)
         if goal_distance(obs) <= obs.goal[2]:
             self._enter(Mode.AT_GOAL, obs, "inside the goal's radius")
             return MotionCommand.stop()
         carrot_error = self.carrot_error(obs)
-        safety = self._safety(obs, carrot_error)
+        safety = self._safety(view.seen, carrot_error)
         if safety is not None:
             return safety
         if carrot_error is None:
@@ -310,14 +424,15 @@ class Navigator:
             self._mount_reach_m = max(c.x_m**2 + c.y_m**2 for c in self._cones) ** 0.5
         return self._cones
 
-    def _map(self, obs: Observation) -> None:
+    def _map(self, obs: Observation, view: BlockingView) -> None:
         if self._goal_xy is None:
             self._goal_xy = (obs.goal[0], obs.goal[1])
             # The grid starts large enough for the start, the goal and a margin round them.
             pts = np.array([obs.pose[:2], self._goal_xy])
             self.grid.ensure_points(np.array([pts.min(0) - 1.5, pts.max(0) + 1.5]))
-        planar = obs.planar()  # the map is a plane: the height beams are not in it
-        update_from_readings(self.grid, obs.pose, self.cones(planar), planar.distances)
+        # The map is a plane: the planar sensors' cones, read as the robot meets them.
+        cones = self.cones(view.seen)
+        update_from_readings(self.grid, obs.pose, cones, view.map_m, view.hits)
 
     def _cell(self, xy: tuple[float, float]) -> tuple[int, int]:
         a, b = self.grid.index_of(np.array(xy))

@@ -103,6 +103,7 @@ def update_from_readings(
     pose: tuple[float, float, float],
     cones: Sequence[SensorCone],
     distances_m: ArrayLike,
+    hits: ArrayLike | None = None,
 ) -> None:
     """Add one reading of every sensor to ``grid`` by the sonar cone model (module doc).
 
@@ -115,6 +116,11 @@ def update_from_readings(
         One per reading, in the readings' order.
     distances_m : (n,) array_like, m
         The readings; ``>= range_m`` (within 1 µm) means nothing was seen.
+    hits : (n,) array_like of bool, optional
+        Whether each reading is an obstacle's. Default: every reading below its range.
+        False for a reading below the range says "free up to here, and nothing known
+        beyond": the sector is free up to the reading and no arc cell is occupied (what
+        the navigator makes of a beam that met rising ground, not an obstacle).
     """
     d = np.asarray(distances_m, dtype=float).reshape(-1)
     if len(d) != len(cones):
@@ -122,6 +128,11 @@ def update_from_readings(
     # Fan every cone into rays: which cone each ray belongs to, its bearing and mount.
     which, bearing, mount, rng = fan(tuple(cones), grid.cell_m)
     hit_cone = d < rng - 1e-6
+    if hits is not None:
+        said = np.asarray(hits, dtype=bool).reshape(-1)
+        if len(said) != len(cones):
+            raise InputError(f"update_from_readings: {len(said)} hit flags for {len(cones)} cones")
+        hit_cone = hit_cone & said
     length = np.clip(d, 0.0, rng)[which]
     hit = hit_cone[which]
 
