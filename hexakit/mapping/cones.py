@@ -19,6 +19,8 @@ of length ``d``. The hit is shared: each of the ``k`` arc cells not already know
 free gets ``1/k`` of the occupied increment, and an arc cell the map already holds free
 gets none, so the evidence concentrates where the obstacle can be (one arc cell left: the
 whole hit). A max-range reading is free over the whole sector and occupies nothing.
+A reading its caller flags as no hit (``hits``: the navigator's beam that met rising
+ground) is free up to the reading and occupies nothing either.
 
 Why not "the centre ray hit": that places a box seen at the edge of a 70° cone 35° away
 from where it is, and the error never averages out. Why not "every ray hit": a wall of

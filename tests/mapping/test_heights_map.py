@@ -8,8 +8,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hexakit.errors import InputError
 from hexakit.iwa.interface import Observation
 from hexakit.iwa.navigator import Navigator, blocking_view
+from hexakit.mapping.cones import SensorCone, update_from_readings
+from hexakit.mapping.grid import OccupancyGrid
 from hexakit.sim import Simulation, metrics
 from hexakit.world import load_scenario, parse_scenario
 
@@ -114,3 +117,15 @@ def test_it_walks_up_a_ramp(scene: str) -> None:
 def test_it_goes_round_what_the_planar_sensors_miss(scene: str) -> None:
     m = run(scene)
     assert m["reached_goal"] and m["collisions"] == 0, m
+
+
+def test_a_reading_flagged_no_hit_frees_its_cone_and_occupies_nothing() -> None:
+    cone = (SensorCone("front", 0.0, 0.0, 0.0, 0.0, 1.0),)
+    hit, ground = OccupancyGrid(0.05), OccupancyGrid(0.05)
+    update_from_readings(hit, (0.0, 0.0, 0.0), cone, [0.5])
+    update_from_readings(ground, (0.0, 0.0, 0.0), cone, [0.5], hits=[False])
+    at = [(0.52, 0.01)]  # the cell holding the reading's end
+    assert hit.occupied_at(at).all() and not ground.occupied_at(at).any()
+    assert ground.free_at([(0.3, 0.01)]).all() and not ground.free_at([(0.7, 0.01)]).any()
+    with pytest.raises(InputError, match="hit flags"):
+        update_from_readings(ground, (0.0, 0.0, 0.0), cone, [0.5], hits=[False, True])
