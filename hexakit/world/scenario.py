@@ -204,8 +204,10 @@ class SensorOptions:
     :func:`~hexakit.world.sensors.front_extras`) after the paper's seven. A scenario
     file that does not say is read as its scene needs (:func:`needs_height_beams`);
     ``SensorOptions()``, with no scene, is the paper's layout. The controllers that
-    read the planar sensors only (``iwa-paper``, Bug2, DWA, the navigator:
-    :meth:`~hexakit.iwa.interface.Observation.planar`) ignore them."""
+    read the planar sensors only (``iwa-paper``, Bug2, DWA:
+    :meth:`~hexakit.iwa.interface.Observation.planar`) ignore them; ``iwa`` reads
+    heights with them (B5), the navigator maps what they say the standing robot
+    would meet (:func:`hexakit.iwa.navigator.blocking_view`)."""
     front_foot_m: float = FRONT_FOOT_M
     """``front_foot``'s height, m."""
     front_crouch_m: float = FRONT_CROUCH_M
