@@ -41,6 +41,14 @@ xy → the ground's world z) where the ground is; without it the ground is flat,
   it), until it meets the ground (*late*) or is :data:`MAX_TOUCHDOWN_DEPTH` step heights
   below the planned landing height, where the gait plants it and leaves to the contact
   model (:mod:`hexakit.kinematics.contact`) whether it bears any load.
+* **Lift-off waits for support.** A leg lifts off only if the feet it leaves on the
+  ground (those down, and those whose swing has ended within
+  :data:`LANDING_TOLERANCE_M` of their landing height) hold the centre of mass with a
+  positive margin; else it stays down and tries again next tick (its swing is then
+  shorter). A foot held in the air past its swing (out of reach, say, after a step
+  refused on a block) would otherwise leave the other tripod lifting over two feet: the
+  body tips onto its swinging feet, far beyond ``max_level_rad``. On time, a landing
+  foot is 0.1 mm up a tick before touch-down, so a steady gait never waits.
 * **Footholds.** Given ``foothold_ok(xy)`` (walking-frame xy → True where a foot may
   stand), a foot lifting off checks its touch-down point and shortens the step along
   the way from lift-off (to 3/4, 1/2, 1/4 of it, or back to the lift-off point) until
@@ -117,6 +125,10 @@ Foothold = Callable[[FloatArray], BoolArray]
 MAX_TOUCHDOWN_DEPTH = 1.5
 """How far below its planned landing height a foot goes looking for the ground, in step
 heights (4.5 cm for the default 3 cm step): deeper holes are stepped over, not into."""
+LANDING_TOLERANCE_M = 0.005
+"""A foot past its swing and this close (m) above its planned landing height is landing:
+it counts as down when the next legs lift off (a swing ending on time is 0.1 mm up a
+tick before touch-down; a foot held in the air is centimetres up)."""
 STEP_SHORTENING = (0.75, 0.5, 0.25, 0.0)
 """The fractions of a step tried, in order, when its touch-down point is not a foothold."""
 FOOTHOLD_SHORT_M = 0.01
@@ -672,6 +684,12 @@ class GaitGenerator:
 
         # Lift-off: plan the swing (landing height, apex, foothold) of the legs starting one.
         lifting = [i for i in range(6) if in_swing[i] and not self._swing_phase[i]]
+        if lifting and not self._holds_without(lifting, in_swing):
+            # The feet left on the ground would not hold the body (a foot of the landing
+            # set still in the air): these legs wait on the ground, and try again next tick.
+            for i in lifting:
+                in_swing[i], u_all[i] = False, 0.0
+            lifting = []
         if lifting:
             left = [(1.0 - u_all[i]) * c.swing_time_s for i in lifting]
             self._plan_swings(lifting, ground, foothold_ok, target.step_height, left)
@@ -821,6 +839,29 @@ class GaitGenerator:
             joints=joints,
             margin_m=margin,
         )
+
+    def _holds_without(self, lifting: list[int], in_swing: list[bool]) -> bool:
+        """True when the feet on the ground without ``lifting`` hold the body: a positive
+        stability margin (:meth:`_margin`, the applied pose) of the other legs that are
+        down or landing: on the ground (the gait's stance), or in the stance phase with
+        the foot within :data:`LANDING_TOLERANCE_M` of its planned landing height (a
+        swing ending on time is a tick from touch-down). A foot held in the air past its
+        swing (out of reach) is not down, and lifting the other tripod then would tip the
+        body onto its swinging feet."""
+        down = np.zeros(6, dtype=bool)
+        for i in range(6):
+            if i in lifting:
+                continue
+            plan = self._plans[i]
+            landing = (
+                not in_swing[i]
+                and plan is not None
+                and self._feet[i][2] - plan.z1 <= LANDING_TOLERANCE_M
+            )
+            down[i] = self._stance[i] or landing
+        if down.sum() < 3:
+            return False
+        return float(self._margin(self._pose, down, np.array(self._feet))) > 0.0
 
     def _plan_swings(
         self,
