@@ -195,7 +195,7 @@ class IWAParams(IWAPaperParams):
         nothing): leaving a boundary, the front sweeps past its edge without a new hit.
     look_ahead_m ... hold_past_m : float, m (``max_slope_deg``: deg)
         B5's settings, ``look_ahead_m``, ``ground_tolerance_m``, ``max_slope_deg``,
-        ``max_step_m``, ``step_margin_m``, ``step_raise_m``, ``robot_top_m``,
+        ``max_step_m``, ``max_stand_m``, ``step_margin_m``, ``step_raise_m``, ``robot_top_m``,
         ``crouched_top_m``, ``max_crouch_m``, ``crouch_margin_m``, ``hold_past_m``:
         :class:`~hexakit.iwa.heights.HeightParams`' fields, documented and defaulted
         there (their one home) and checked as there; :attr:`heights` gathers them.
@@ -230,6 +230,7 @@ class IWAParams(IWAPaperParams):
     ground_tolerance_m: float = _HEIGHTS.ground_tolerance_m
     max_slope_deg: float = _HEIGHTS.max_slope_deg
     max_step_m: float = _HEIGHTS.max_step_m
+    max_stand_m: float = _HEIGHTS.max_stand_m
     step_margin_m: float = _HEIGHTS.step_margin_m
     step_raise_m: float = _HEIGHTS.step_raise_m
     robot_top_m: float = _HEIGHTS.robot_top_m

@@ -20,9 +20,13 @@ From these points :func:`assess` tells what is ahead (:class:`Ahead`):
             between them): walk on; it is not an obstacle, so the paper's rules must not
             see it.
   low       every hit is below a horizontal beam that reads free, and that beam is at
-            most ``max_step_m`` up: the obstacle's top is proven below it, so raise the
-            body a little and the swing above it, and walk over (the feet may stand on
-            what is low enough).
+            most ``max_step_m`` up and at most ``max_stand_m`` up: the obstacle's top is
+            proven below it, so raise the body a little and the swing above it, and walk
+            over. The feet stand on such a top, however deep it is. A top that may be
+            higher than a foot stands on (a free beam only above ``max_stand_m``) could
+            be stepped over only if it is thinner than a stride, which the beams cannot
+            tell: that is "blocked" (stepping toward a deep one, every foothold on it is
+            refused, and the robot stands still at its edge).
   overhang  every hit is above a horizontal beam that reads free, and the robot crouched
             by ``max_crouch_m`` fits below that beam: crouch and walk under. (If even
             the standing robot fits, it is ``clear``.) On the PhantomX the knees are the
@@ -57,7 +61,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexakit.errors import InputError
-from hexakit.gait.command import MAX_STEP_HEIGHT_M
+from hexakit.gait.command import MAX_STEP_HEIGHT_M, MAX_STEP_UP_M
 from hexakit.iwa.interface import SensorInfo, per_layout
 from hexakit.iwa.limits import POSTURE_LIMITS
 
@@ -116,6 +120,10 @@ class HeightParams:
         The highest swing the gait can make (and so the highest obstacle stepped over);
         default :data:`~hexakit.iwa.limits.POSTURE_LIMITS`, as ``robot_top_m`` and
         ``max_crouch_m``.
+    max_stand_m : float, m
+        The highest top a foot stands on: something low is stepped over only when its
+        top is proven no higher (default :data:`~hexakit.gait.command.MAX_STEP_UP_M`,
+        the world's ``STANDABLE_MAX_M``).
     step_margin_m : float, m
         The swing clears a proven top by this.
     step_raise_m : float, m
@@ -139,6 +147,7 @@ class HeightParams:
     ground_tolerance_m: float = 0.02
     max_slope_deg: float = 15.0
     max_step_m: float = POSTURE_LIMITS.max_step_m
+    max_stand_m: float = MAX_STEP_UP_M
     step_margin_m: float = 0.005
     step_raise_m: float = 0.01
     robot_top_m: float = POSTURE_LIMITS.robot_top_m
@@ -334,7 +343,7 @@ def assess(beams: list[Beam], p: HeightParams | None = None) -> Ahead:
     # A hit's height is known to about ground_tolerance_m (the body's pitch, the ground
     # under the robot): a free beam that low above the highest hit still proves the top.
     above = [h for h in free_heights if h >= z_high - p.ground_tolerance_m]
-    if above and min(above) + p.step_margin_m <= p.max_step_m:
+    if above and min(above) + p.step_margin_m <= p.max_step_m and min(above) <= p.max_stand_m:
         top = min(above)
         cause = f"{names} hit below {top:.3f} m, which reads free"
         return Ahead("low", nearest, top, cause, z_low, z_high)

@@ -58,6 +58,7 @@ import pymunk
 from numpy.typing import ArrayLike, NDArray
 
 from hexakit.errors import InputError
+from hexakit.gait.command import MAX_STEP_UP_M
 from hexakit.geometry import HexapodGeometry
 from hexakit.kinematics.body import neutral_feet
 from hexakit.planar import rotate_xy
@@ -78,13 +79,17 @@ ARENA_WALL = -1  # the obstacle index of the arena's walls
 NOTHING = -2  # the obstacle index of a ray that met nothing
 GROUND = -3  # the obstacle index of a ray that met the terrain
 
-STANDABLE_MAX_M = 0.03
+STANDABLE_MAX_M = MAX_STEP_UP_M
 """The highest obstacle top (m above the ground beside it) that counts as ground a foot
-stands on. 3 cm is the default swing height (``[gait] step_height_m``), so a swinging
-foot clears it and lands on it; a tripod's feet stand 0.35–0.36 m from the opposite side
-of their triangle (PhantomX, neutral stance), so one foot 3 cm up tilts the support plane
-by about 5°, within what the body levels out. Anything taller is an obstacle a foot must not
-enter (:meth:`World.foot_blocked`)."""
+stands on: the gait's :data:`~hexakit.gait.command.MAX_STEP_UP_M`, 4 cm (its one home,
+where the measurement is). The swing is planned to the ground under its touch-down
+point, its apex the step height above the higher end, so a foot clears such a top and
+lands on it; a tripod's feet stand 0.35–0.36 m from the opposite side of their triangle
+(PhantomX, neutral stance), so one foot 4 cm up tilts the support plane by about 6°,
+within what the body levels out. It is also the height below which ``iwa``'s front beams
+prove an obstacle low enough to step over, so nothing it steps toward is a top the feet
+may neither stand on nor (when deep) stride across. Anything taller is an obstacle a
+foot must not enter (:meth:`World.foot_blocked`)."""
 BAND_TOLERANCE_M = 0.001
 """The robot's band is re-applied to pymunk only when an end moves by more than this (m)."""
 RAY_STEP_M = 0.01

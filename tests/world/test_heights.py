@@ -70,7 +70,9 @@ def _obstacles() -> st.SearchStrategy[Obstacle]:
     size = st.floats(0.05, 0.8)
     # heights and bottoms kept apart from the standable limit by a little, so that the
     # test's own rule and the world's agree away from the exact boundary
-    top = st.one_of(st.floats(0.005, STANDABLE_MAX_M - 1e-4), st.floats(0.0302, 0.5))
+    top = st.one_of(
+        st.floats(0.005, STANDABLE_MAX_M - 1e-4), st.floats(STANDABLE_MAX_M + 2e-4, 0.5)
+    )
     bottom = st.one_of(st.just(0.0), st.floats(0.001, 0.3))
 
     def box(x: float, y: float, w: float, d: float, yaw: float, h: float, z0: float) -> Obstacle:
