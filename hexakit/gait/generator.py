@@ -396,6 +396,7 @@ class GaitGenerator:
         self._touchdown: list[list[float]] = self._neutral.tolist()
         self._touchdown_twist: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._step_clipped = False
+        self._under: list[float] = [f[2] for f in self._feet]  # the ground under each foot
 
     def _vertical_speed(self, plan: _Swing) -> float:
         """The swing profile's top vertical speed, m/s: π·H / T_swing for the lift and
@@ -782,6 +783,7 @@ class GaitGenerator:
                 stance[i] = True
                 plans[i] = None
         self._swing_phase = in_swing
+        self._under = under
 
         down = np.array(stance)
         self._stance = stance
@@ -843,22 +845,23 @@ class GaitGenerator:
     def _holds_without(self, lifting: list[int], in_swing: list[bool]) -> bool:
         """True when the feet on the ground without ``lifting`` hold the body: a positive
         stability margin (:meth:`_margin`, the applied pose) of the other legs that are
-        down or landing: on the ground (the gait's stance), or in the stance phase with
-        the foot within :data:`LANDING_TOLERANCE_M` of its planned landing height (a
-        swing ending on time is a tick from touch-down). A foot held in the air past its
-        swing (out of reach) is not down, and lifting the other tripod then would tip the
-        body onto its swinging feet."""
+        down or landing: in stance on the ground under them (within
+        :data:`LANDING_TOLERANCE_M`, walking frame z, the ground as at the last tick), or
+        in the stance phase with the foot within that of its planned landing height (a
+        swing ending on time is a tick from touch-down). Not down: a foot held in the air
+        past its swing (out of reach), or planted over a hole deeper than it looks
+        (:data:`MAX_TOUCHDOWN_DEPTH`); lifting the other tripod then would tip the body
+        onto its swinging feet."""
         down = np.zeros(6, dtype=bool)
+        tol, feet, under = LANDING_TOLERANCE_M, self._feet, self._under
         for i in range(6):
             if i in lifting:
                 continue
             plan = self._plans[i]
-            landing = (
-                not in_swing[i]
-                and plan is not None
-                and self._feet[i][2] - plan.z1 <= LANDING_TOLERANCE_M
-            )
-            down[i] = self._stance[i] or landing
+            if self._stance[i]:
+                down[i] = feet[i][2] - under[i] <= tol
+            else:
+                down[i] = not in_swing[i] and plan is not None and feet[i][2] - plan.z1 <= tol
         if down.sum() < 3:
             return False
         return float(self._margin(self._pose, down, np.array(self._feet))) > 0.0
