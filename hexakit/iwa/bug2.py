@@ -18,11 +18,18 @@ On this robot: "meeting" an obstacle is the front reading falling below
 ``hit_distance_m`` (the IWA's Dmin, so the two compare on equal terms); the accepted
 local direction is ``turn_side`` (turning left keeps the obstacle on the right); the
 boundary is followed with :func:`hexakit.iwa.boundary.follow_boundary`, the routine the
-IWA uses; a face ahead while following is turned away from in place (the same local
-direction); "the line to T does not cross the obstacle at Q" is the goal lying on the
-the sensors looking toward the goal reading clear
-(:func:`~hexakit.iwa.boundary.goal_direction_clear`). Side readings below ``ds_min_m`` are stepped
-away from (a body, unlike a point, can graze). Returning to H is within
+IWA uses, except past the end of a face: once the front-side sensors X1 and X2 see
+nothing, the robot takes the corner on a forward arc toward the boundary, of radius
+``corner_radius_m`` about a point beside it (where the corner is while following at
+``follow_distance_m``), until a side sensor finds the next face. (``follow_boundary``
+walks straight on while the rear-side X3 still sees the corner, and X3, looking 45°
+back, sees it until it is out of range; then it turns in place, and round a small
+obstacle or the end of a thin wall it finds nothing from there and turns for ever.
+The IWA gives such a boundary up as lost; Bug2 must not leave it.) A face ahead while
+following is turned away from in place (the same local direction); "the line to T does
+not cross the obstacle at Q" is the sensors looking toward the goal reading clear
+(:func:`~hexakit.iwa.boundary.goal_direction_clear`). Side readings below ``ds_min_m``
+are stepped away from (a body, unlike a point, can graze). Returning to H is within
 ``hit_radius_m`` after ``loop_min_travel_m`` of following.
 """
 
@@ -101,6 +108,12 @@ class Bug2Params:
     loop_min_travel_m : float, m
         Following at least this far before "back at H" counts (1.0 m: more than the
         turn at H moves the body).
+    corner_radius_m : float, m
+        Radius of the arc (body centre) on which a corner is rounded once X1 and X2 see
+        nothing, at ``follow_speed_mps`` (0.45 m: ``follow_distance_m`` plus the 0.10 m
+        from the body's centre to the side sensors, so the corner stays near the arc's
+        centre). Its turn rate, follow_speed_mps / corner_radius_m, is at most
+        ``turn_rate_radps``.
     """
 
     speed_mps: float = WALKING.speed_mps
@@ -121,6 +134,7 @@ class Bug2Params:
     leave_progress_m: float = 0.10
     hit_radius_m: float = 0.3
     loop_min_travel_m: float = 1.0
+    corner_radius_m: float = 0.45
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -142,6 +156,12 @@ class Bug2Params:
             raise InputError(f"Bug2Params: speeds must be at most {lim.max_vx_mps} m/s")
         if self.turn_rate_radps > lim.max_wz_radps or self.sidestep_speed_mps > lim.max_vy_mps:
             raise InputError("Bug2Params: turn rate or crab speed beyond the gait's limits")
+        if self.follow_speed_mps > self.turn_rate_radps * self.corner_radius_m:
+            raise InputError(
+                "Bug2Params.corner_radius_m must be at least follow_speed_mps / turn_rate_radps"
+                f" = {self.follow_speed_mps / self.turn_rate_radps:.3g} m,"
+                f" got {self.corner_radius_m!r}"
+            )
 
 
 class Bug2:
@@ -244,6 +264,8 @@ class Bug2:
             return self._step(away_from=side)
         if min(away) < p.ds_min_m:
             return self._step(away_from="left" if side == "right" else "right")
+        if min(wall[0], wall[1]) >= obs.range_m - 1e-9:  # X1, X2 past the face's end
+            return self._round_corner(side)
         return follow_boundary(
             wall,
             side,
@@ -282,6 +304,15 @@ class Bug2:
     def _turn(self) -> MotionCommand:
         sign = 1.0 if self.params.turn_side == "left" else -1.0
         return MotionCommand(wz=sign * self.params.turn_rate_radps)
+
+    def _round_corner(self, side: str) -> MotionCommand:
+        """Past the end of a face: forward at ``follow_speed_mps`` on an arc of
+        ``corner_radius_m`` toward the boundary on ``side`` (body frame, REP 103)."""
+        p = self.params
+        toward = 1.0 if side == "left" else -1.0
+        return MotionCommand(
+            vx=p.follow_speed_mps, wz=toward * p.follow_speed_mps / p.corner_radius_m
+        )
 
     def _step(self, away_from: str) -> MotionCommand:
         p = self.params
