@@ -105,8 +105,9 @@ def test_every_logged_change_of_multi_is_an_arrow_of_the_chart() -> None:
     arrows of its chart (listed beside the modes), as its mode changes are; a change no
     table has is caught."""
     sc = load_scenario("multi")
-    events = Simulation(sc, controller_for(sc, "iwa")).run().events
+    events = Simulation(sc, controller_for(sc, "iwa")).run(duration_s=12.0).events
     assert any(e["cause"].startswith("B5") for e in events)  # the bar is stepped over
+    assert any(not e["cause"].startswith("B5") for e in events)  # and modes change
     assert off_chart(events, IWA) == []
     forged = {"from_mode": "REVERSE", "to_mode": "SIDESTEP_LEFT", "cause": "R3: forged"}
     assert off_chart([*events, forged], IWA) == [forged]
