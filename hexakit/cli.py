@@ -371,6 +371,34 @@ def _summary(m: dict[str, Any], source: str, seed_note: str, written: list[str])
     )
 
 
+STALL_WINDOW_S = 10.0
+"""How far back (s) the summary of a run that missed its goal looks to say whether the
+robot was still getting anywhere."""
+STALL_M = 0.05
+"""Moving less than this (m) over :data:`STALL_WINDOW_S` is "stalled" in that summary."""
+
+
+def _where_it_ended(log: Any) -> str:
+    """For a run that did not reach its goal: where the body ended (world frame, m), how
+    far from the goal, in which of the controller's modes, and how far it moved over the
+    last :data:`STALL_WINDOW_S` (a robot stuck at an edge says so)."""
+    import numpy as np
+
+    x, y = float(log.pose[-1, 0]), float(log.pose[-1, 1])
+    gx, gy = float(log.goal[0]), float(log.goal[1])
+    t_end = float(log.t[-1])
+    since = max(0.0, t_end - STALL_WINDOW_S)
+    i = min(int(np.searchsorted(log.t, since)), len(log.t) - 1)
+    moved = math.hypot(x - float(log.pose[i, 0]), y - float(log.pose[i, 1]))
+    span = t_end - float(log.t[i])
+    stalled = " (stalled)" if moved < STALL_M and span >= STALL_WINDOW_S / 2 else ""
+    return (
+        f"  ended at ({x:.2f}, {y:.2f}) m, {math.hypot(gx - x, gy - y):.2f} m from the goal, "
+        f"in mode {shown(log.controller_state[-1])}; it moved {moved:.2f} m in its last "
+        f"{span:.1f} s{stalled}"
+    )
+
+
 def _seed_note(seed: int, noise_std_m: float) -> str:
     if noise_std_m > 0:
         return f"seed {seed} (sensor noise {noise_std_m:g} m)"
@@ -446,6 +474,8 @@ def _run(args: argparse.Namespace) -> str:
         keys = JSON_KEYS + (("reproduced",) if original is not None else ())
         return _strict_json({k: m[k] for k in keys})
     text = _summary(m, sc.source, _seed_note(sim.config.seed, sc.sensors.noise_std_m), written)
+    if not m["reached_goal"]:
+        text += "\n" + _where_it_ended(log)
     if original is not None:
         text += "\n  " + (
             "reproduced the logged run exactly" if m["reproduced"] else "DIFFERS from the log"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -80,3 +81,40 @@ def test_tune_bad_duration_is_exit_2(capsys: pytest.CaptureFixture[str]) -> None
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert err.startswith("hexakit: error: tune: ") and "--duration [s] must be" in err
+
+
+BLOCKED = """
+name = "a 6 cm block across the way"
+duration_s = 16.0
+[start]
+x = 0.0
+y = 0.0
+[goal]
+x = 1.5
+y = 0.0
+[[obstacles]]
+kind = "box"
+x = 0.75
+y = 0.0
+width = 0.3
+depth = 1.2
+height = 0.06
+"""
+
+
+def test_a_run_that_misses_its_goal_says_where_it_ended_and_if_it_stalled(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """go-to-goal's planar sensors miss a 6 cm block: it walks to the face and stands
+    there; the summary says where, how far from the goal, and that it stalled."""
+    scene = tmp_path / "blocked.toml"
+    scene.write_text(BLOCKED)
+    assert main(["run", str(scene), "--controller", "go-to-goal"]) == 0
+    out = capsys.readouterr().out
+    assert "did not reach the goal" in out
+    line = next(s for s in out.splitlines() if s.startswith("  ended at ("))
+    x = float(line.split("(")[1].split(",")[0])
+    assert 0.2 < x < 0.6  # at the block's face (0.6 m), short of the goal (1.5 m)
+    assert line.endswith("(stalled)")
+    assert main(["run", "front", "--duration", "3"]) == 0
+    assert "(stalled)" not in capsys.readouterr().out  # walking on, not stalled
