@@ -299,7 +299,8 @@ def run_arena(
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[dict[str, str]]:
-    """Run ``tasks`` and return every row of ``out_dir/runs.csv``, sorted by task.
+    """Run ``tasks`` (those not in ``out_dir/runs.csv`` already, with ``resume``) and
+    return the rows of ``tasks``, sorted by task.
 
     ``executor``: any ``concurrent.futures`` executor (e.g. a Dask client's); default a
     process pool of ``jobs`` workers (default: the number of cores). ``resume`` keeps

@@ -392,10 +392,14 @@ def _where_it_ended(log: Any) -> str:
     moved = math.hypot(x - float(log.pose[i, 0]), y - float(log.pose[i, 1]))
     span = t_end - float(log.t[i])
     stalled = " (stalled)" if moved < STALL_M and span >= STALL_WINDOW_S / 2 else ""
-    return (
+    where = (
         f"  ended at ({x:.2f}, {y:.2f}) m, {math.hypot(gx - x, gy - y):.2f} m from the goal, "
-        f"in mode {shown(log.controller_state[-1])}; it moved {moved:.2f} m in its last "
-        f"{span:.1f} s{stalled}"
+        f"in mode {shown(log.controller_state[-1])}"
+    )
+    return (
+        where
+        if span < 1.0
+        else f"{where}; it moved {moved:.2f} m in its last {span:.1f} s{stalled}"
     )
 
 

@@ -32,7 +32,6 @@ and log row (:meth:`Simulation._after_joints`); each log is the log of its run a
 from __future__ import annotations
 
 import dataclasses
-import functools
 import json
 import math
 import time
@@ -65,7 +64,14 @@ from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
-from hexakit.kinematics.body import robot_fk, robot_points, rotation_rpy
+from hexakit.kinematics.body import (
+    _band,
+    _plate_corners,
+    body_band,
+    robot_fk,
+    robot_points,
+    rotation_rpy,
+)
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
 from hexakit.kinematics.odometry import fit_rigid_2d
 from hexakit.kinematics.support import stability_margin
@@ -220,50 +226,8 @@ def load(name_or_path: str | Path) -> Scenario:
     return scenario
 
 
-def body_band(
-    geometry: HexapodGeometry,
-    z_m: float,
-    roll: float,
-    pitch: float,
-    leg_points: FloatArray | None = None,
-) -> tuple[float, float]:
-    """The body's z-extent (z_low, z_high), metres, world frame: its plate and upper legs.
-
-    The plate is the geometry's outline, ``body_thickness_m`` thick, centred on the body
-    origin at height ``z_m``, tilted by ``roll`` and ``pitch`` (rad); with ``leg_points``
-    (the ``(6, 4, 3)`` body-frame joint points of
-    :func:`~hexakit.kinematics.body.robot_points`) the coxa, femur and knee joints count
-    too (the knees ride above the plate). The band runs from the lowest of these points
-    to the highest. An obstacle whose z-range misses it passes under or over the body;
-    the feet and shins are the footholds' business (:meth:`World.foot_blocked`).
-    """
-    points = None if leg_points is None else np.asarray(leg_points, dtype=np.float64)
-    return _band(_plate_corners(geometry), z_m, roll, pitch, points)
-
-
-def _band(
-    plate: FloatArray, z_m: float, roll: float, pitch: float, leg_points: FloatArray | None
-) -> tuple[float, float]:
-    """:func:`body_band` from the plate's corners (:func:`_plate_corners`), unchecked."""
-    corners = plate
-    if leg_points is not None:
-        corners = np.concatenate([plate, leg_points[:, :3].reshape(-1, 3)])
-    # The third row of R(roll, pitch, 0): a body point's world height above the origin.
-    z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
-    return float(z.min()), float(z.max())
-
-
 _FEW_POINTS = 8
 """Up to this many points, a planar transform in plain floats beats numpy's."""
-
-
-@functools.lru_cache(maxsize=8)
-def _plate_corners(geometry: HexapodGeometry) -> FloatArray:
-    """(2k, 3) m, body frame: the outline's corners at the plate's bottom and top."""
-    half = 0.5 * geometry.body_thickness_m
-    corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
-    corners.setflags(write=False)
-    return corners
 
 
 MAX_RESERVED_TICKS = 720_000

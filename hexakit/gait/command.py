@@ -25,8 +25,10 @@ MAX_STEP_UP_M = 0.04
 """The highest top (m above the ground beside it) a foot steps onto and stands on. The
 swing is planned to its landing height (its apex the step height above the higher end,
 :mod:`hexakit.gait.generator`), so what limits it is the legs' reach and the body's tilt:
-the PhantomX walks onto and across 3.1-3.9 cm blocks 0.1-0.6 m deep at 0.1 m/s, tilting
-at most 6° (one foot 4 cm up tilts a tripod's plane by about 6.4°). It is the height of
+the PhantomX walks onto and across 3.1-3.9 cm blocks 0.1-0.6 m deep at 0.1 m/s (24 runs,
+met head-on and at ±30°), its body tilting at most 6.4° head-on and 9.0° at 30° (one foot
+4 cm up tilts a tripod's plane by about 6.4°; ``tests/world/test_low_block.py`` walks one,
+3.7 cm at 30°, and holds it within the 15° levelling limit). It is the height of
 the front beam that proves an obstacle low enough to step over (``front_foot``, 4 cm):
 so whatever that beam proves low, a foot may stand on, however deep it is. The world's
 ground (:data:`hexakit.world.world.STANDABLE_MAX_M`) and ``iwa``'s step-over rule

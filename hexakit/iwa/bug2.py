@@ -158,9 +158,11 @@ class Bug2Params:
             raise InputError("Bug2Params: turn rate or crab speed beyond the gait's limits")
         if self.follow_speed_mps > self.turn_rate_radps * self.corner_radius_m:
             raise InputError(
-                "Bug2Params.corner_radius_m must be at least follow_speed_mps / turn_rate_radps"
-                f" = {self.follow_speed_mps / self.turn_rate_radps:.3g} m,"
-                f" got {self.corner_radius_m!r}"
+                "Bug2Params: the corner arc turns at follow_speed_mps / corner_radius_m = "
+                f"{self.follow_speed_mps / self.corner_radius_m:.3g} rad/s, more than "
+                f"turn_rate_radps = {self.turn_rate_radps:g}; allowed: corner_radius_m >= "
+                f"{self.follow_speed_mps / self.turn_rate_radps:.3g} m (or a higher "
+                "turn_rate_radps, a lower follow_speed_mps)"
             )
 
 

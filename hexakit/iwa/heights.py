@@ -122,8 +122,8 @@ class HeightParams:
         ``max_crouch_m``.
     max_stand_m : float, m
         The highest top a foot stands on: something low is stepped over only when its
-        top is proven no higher (default :data:`~hexakit.gait.command.MAX_STEP_UP_M`,
-        the world's ``STANDABLE_MAX_M``).
+        top is proven no higher (default and most :data:`~hexakit.gait.command.MAX_STEP_UP_M`,
+        the world's ``STANDABLE_MAX_M``; lower is more cautious).
     step_margin_m : float, m
         The swing clears a proven top by this.
     step_raise_m : float, m
@@ -206,6 +206,11 @@ def check_heights(p: object, owner: str) -> None:
                 f"{owner}.{name} must be at most {top} m ({why}; "
                 f"benchmarks/gait_limits.py), got {values[name]}"
             )
+    if values["max_stand_m"] > MAX_STEP_UP_M:
+        raise InputError(
+            f"{owner}.max_stand_m must be at most {MAX_STEP_UP_M} m (the highest top a foot "
+            f"stands on: hexakit.gait.command.MAX_STEP_UP_M), got {values['max_stand_m']}"
+        )
     if values["crouched_top_m"] > values["robot_top_m"]:
         raise InputError(
             f"{owner}.crouched_top_m must be at most robot_top_m = {values['robot_top_m']} m "

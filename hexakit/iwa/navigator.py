@@ -125,6 +125,10 @@ class NavigatorParams:
         A carrot further off the heading than this is turned to in place.
     replan_period_s : float, s
         How often the map's changes reach the planner (at once when the path is cut).
+    height_look_ahead_m : float, m
+        With height beams: a height beam's lone hit farther than this from its mount is
+        not yet taken for an obstacle (:func:`blocking_view`); default ``look_ahead_m``
+        of :class:`~hexakit.iwa.heights.HeightParams`, the distance the IWA's B5 acts at.
     """
 
     d_min_m: float = _IWA.d_min_m
@@ -147,6 +151,7 @@ class NavigatorParams:
     lookahead_m: float = 0.3
     turn_in_place_rad: float = 0.7
     replan_period_s: float = 1.0
+    height_look_ahead_m: float = _HEIGHTS.look_ahead_m
 
     def __post_init__(self) -> None:
         may_be_zero = (
@@ -233,7 +238,9 @@ class BlockingView(NamedTuple):
     reading below its range is a hit (no height beams)."""
 
 
-def blocking_view(obs: Observation) -> BlockingView:
+def blocking_view(
+    obs: Observation, height_look_ahead_m: float = NavigatorParams.height_look_ahead_m
+) -> BlockingView:
     """Each planar sensor's reading as the standing robot meets it (:class:`BlockingView`).
 
     Without height beams the readings are the planar sensors' own. With them, each
@@ -247,12 +254,14 @@ def blocking_view(obs: Observation) -> BlockingView:
     - else: the nearest hit of its level beams (``front_foot`` at 0.04 m sees a 6 cm box
       the sensor at 0.10 m misses, ``front_high`` a table top from 0.163 m, ``R2_foot`` a
       9 cm bar beside the robot) is the reading, an obstacle's when below the range;
-      but a height beam's hit farther than ``look_ahead_m`` (HeightParams', 0.6 m: what
-      the IWA does not act on yet either) from the mount, the sensor itself seeing
-      nothing nearer, is not known yet to be an obstacle: one beam's hit far off may be
-      ground rising a few centimetres (a gentle ramp, seen by ``front_foot`` before
-      ``front_low`` meets it). The map takes it as free up to it, with no hit, until the
-      robot is near enough to tell.
+      but a height beam's hit farther than ``height_look_ahead_m`` (m, from the mount;
+      :class:`NavigatorParams`' default is HeightParams' ``look_ahead_m``, 0.6 m: what
+      the IWA does not act on yet either), nearer than the sensor's own reading, is
+      not known yet to be an obstacle: one beam's hit far off may be ground rising a
+      few centimetres (a gentle ramp, seen by ``front_foot`` before ``front_low`` meets
+      it). Then the sensor's own reading stands (an obstacle's if below the range);
+      when it sees nothing, the map takes the cone as free up to the lone hit, with no
+      hit, until the robot is near enough to tell.
     """
     planar = obs.planar()
     if not obs.has_height_beams():
@@ -274,10 +283,18 @@ def blocking_view(obs: Observation) -> BlockingView:
                 free.append(own)
                 hits.append(False)
                 continue
-        known = own <= nearest or nearest <= _HEIGHTS.look_ahead_m
-        seen.append(nearest if known else rng)
-        free.append(nearest)
-        hits.append(known and nearest < rng - 1e-6)
+        if own <= nearest or nearest <= height_look_ahead_m:  # an obstacle at nearest
+            seen.append(nearest)
+            free.append(nearest)
+            hits.append(nearest < rng - 1e-6)
+        elif own < rng - 1e-6:  # a lone far height hit before the sensor's own: its own
+            seen.append(own)
+            free.append(own)
+            hits.append(True)
+        else:  # a lone far height hit, the sensor seeing nothing: free up to it, no hit
+            seen.append(rng)
+            free.append(nearest)
+            hits.append(False)
     view = dataclasses.replace(planar, distances=np.array(seen, dtype=np.float64))
     return BlockingView(view, np.array(free, dtype=np.float64), np.array(hits, dtype=bool))
 
@@ -357,7 +374,7 @@ class Navigator:
     def decide(self, obs: Observation) -> MotionCommand:
         """M, P, S, T of the module docstring for one observation."""
         p = self.params
-        view = blocking_view(obs)
+        view = blocking_view(obs, p.height_look_ahead_m)
         self._map(obs, view)
         self._replan(obs)
         if goal_distance(obs) <= obs.goal[2]:

@@ -16,10 +16,14 @@ yaw about world z). ``T_world_body`` is the pose of the body in the world, and
 The paper's body movements (yaw, pitch, roll, shift and height with the feet planted)
 are one call: keep the feet fixed in the world and change the pose given to
 :func:`robot_ik`.
+
+:func:`body_band` is the z-extent of the body plate and upper legs in the world: what
+the world's obstacles meet (the loop's and the scenario checks' one home for it).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 from typing import Any
@@ -618,3 +622,47 @@ def _leg_label(idx: tuple[int, ...]) -> str:
     batch, leg = idx[:-1], idx[-1]
     where = f" at batch index {list(batch)}" if batch else ""
     return f"{LEG_NAMES[leg]} ({LEG_PLACES[leg]}){where}"
+
+
+# ------------------------------------------------------------ the body's height band
+def body_band(
+    geometry: HexapodGeometry,
+    z_m: float,
+    roll: float,
+    pitch: float,
+    leg_points: FloatArray | None = None,
+) -> tuple[float, float]:
+    """The body's z-extent (z_low, z_high), metres, world frame: its plate and upper legs.
+
+    The plate is the geometry's outline, ``body_thickness_m`` thick, centred on the body
+    origin at height ``z_m``, tilted by ``roll`` and ``pitch`` (rad); with ``leg_points``
+    (the ``(6, 4, 3)`` body-frame joint points of :func:`robot_points`) the coxa, femur
+    and knee joints count too (the knees ride above the plate). The band runs from the
+    lowest of these points to the highest. An obstacle whose z-range misses it passes
+    under or over the body (the world's rule: :meth:`hexakit.world.World.set_robot_band`);
+    the feet and shins are the footholds' business
+    (:meth:`hexakit.world.World.foot_blocked`).
+    """
+    points = None if leg_points is None else np.asarray(leg_points, dtype=np.float64)
+    return _band(_plate_corners(geometry), z_m, roll, pitch, points)
+
+
+def _band(
+    plate: FloatArray, z_m: float, roll: float, pitch: float, leg_points: FloatArray | None
+) -> tuple[float, float]:
+    """:func:`body_band` from the plate's corners (:func:`_plate_corners`), unchecked."""
+    corners = plate
+    if leg_points is not None:
+        corners = np.concatenate([plate, leg_points[:, :3].reshape(-1, 3)])
+    # The third row of R(roll, pitch, 0): a body point's world height above the origin.
+    z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
+    return float(z.min()), float(z.max())
+
+
+@functools.lru_cache(maxsize=8)
+def _plate_corners(geometry: HexapodGeometry) -> FloatArray:
+    """(2k, 3) m, body frame: the outline's corners at the plate's bottom and top."""
+    half = 0.5 * geometry.body_thickness_m
+    corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
+    corners.setflags(write=False)
+    return corners

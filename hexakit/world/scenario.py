@@ -123,7 +123,16 @@ import numpy as np
 from hexakit.config import MAX_COORDINATE_M, MAX_SIZE_M, TableReader, describe, load_toml
 from hexakit.errors import ScenarioError
 from hexakit.geometry import HexapodGeometry
-from hexakit.world.obstacles import Box, Circle, Obstacle, Polygon, distance_to, is_convex
+from hexakit.world.obstacles import (
+    Box,
+    Circle,
+    Obstacle,
+    Polygon,
+    Prisms,
+    distance_to,
+    is_convex,
+    overlaps_band,
+)
 from hexakit.world.sensors import (
     FRONT_CROUCH_M,
     FRONT_FOOT_M,
@@ -137,7 +146,13 @@ from hexakit.world.sensors import (
     side_extras,
 )
 from hexakit.world.terrain import FlatGround, Terrain, terrain_from_table
-from hexakit.world.world import ARENA_WALL_HALF_M, STANDABLE_MAX_M, Arena
+from hexakit.world.world import (
+    ARENA_WALL_HALF_M,
+    STANDABLE_MAX_M,
+    Arena,
+    raise_to_standable,
+    standable,
+)
 
 BUILTIN_SCENARIOS = (
     "front",
@@ -401,33 +416,43 @@ def _obstacle(r: TableReader) -> Obstacle:
     return ob
 
 
-def _standing_band(ground_z: float) -> tuple[float, float]:
-    """The z-extent (low, high), m, world frame, of the PhantomX standing level on
-    ground at ``ground_z``: its body at the standing height with the neutral legs
-    (:func:`hexakit.sim.body_band`)."""
-    low, high = _standing_band_flat()
-    return ground_z + low, ground_z + high
-
-
 @functools.lru_cache(maxsize=1)
-def _standing_band_flat() -> tuple[float, float]:
-    """:func:`_standing_band` at ground z = 0 (made once)."""
+def _standing_top_m() -> float:
+    """How high (m) above the ground under it the PhantomX standing level reaches: the top
+    of its body band (:func:`~hexakit.kinematics.body.body_band`) at the standing height
+    with the neutral legs. Made once."""
     from hexakit.geometry import phantomx
-    from hexakit.kinematics.body import neutral_feet, robot_ik, robot_points
-    from hexakit.sim import body_band
+    from hexakit.kinematics.body import body_band, neutral_feet, robot_ik, robot_points
 
     robot = phantomx()
     points = robot_points(robot_ik(neutral_feet(robot), robot), robot)
-    return body_band(robot, robot.standing_height, 0.0, 0.0, points)
+    return body_band(robot, robot.standing_height, 0.0, 0.0, points)[1]
 
 
-def _meets(ob: Obstacle, ground_z: float, robot_high_z: float) -> bool:
-    """Whether a robot standing on ground at ``ground_z`` (m) meets obstacle ``ob`` where
-    they overlap seen from above: not when ``ob`` is ground to stand on (the world's
-    rule, :data:`~hexakit.world.world.STANDABLE_MAX_M`) nor when its bottom is above
-    the robot's top ``robot_high_z`` (m)."""
-    standable = ob.z_min <= ground_z and ob.height - ground_z <= STANDABLE_MAX_M
-    return not (standable or ob.z_min > robot_high_z)
+def _met_at(
+    obstacles: list[Obstacle], terrain: Terrain, x: float, y: float
+) -> tuple[list[bool], float, float]:
+    """Which ``obstacles`` a robot standing at world (x, y) (m) meets where they overlap
+    it seen from above, by the world's rules: the ground it stands on there is
+    :meth:`~hexakit.world.world.World.ground_height`'s (the terrain raised onto what is
+    low enough to stand on, :func:`~hexakit.world.world.raise_to_standable`); an
+    obstacle is met unless it is such ground (:func:`~hexakit.world.world.standable`)
+    or its z-range misses the robot's, from that ground to its top
+    (:func:`~hexakit.world.obstacles.overlaps_band`). Returns the flags, that ground
+    and the robot's top (m, world z)."""
+    terrain_z = float(np.asarray(terrain.height_at(x, y)))
+    ground = terrain_z
+    if obstacles:
+        z = raise_to_standable(
+            np.array([terrain_z]), Prisms(tuple(obstacles)), np.array([x]), np.array([y])
+        )
+        ground = float(z[0])
+    top = ground + _standing_top_m()
+    met = [
+        not bool(standable(ob.z_min, ob.height, terrain_z)) and overlaps_band(ob, ground, top)
+        for ob in obstacles
+    ]
+    return met, ground, top
 
 
 def parse_scenario(
@@ -572,18 +597,18 @@ def parse_scenario(
                 f"the arena wall ({gap:.3f} m from the start); move the start or the wall"
             )
     for label, (px, py) in (("start", start[:2]), ("goal", goal[:2])):
-        ground = float(np.asarray(terrain.height_at(px, py)))  # m, world z
-        high = _standing_band(ground)[1]
+        met, ground, robot_top = _met_at(obstacles, terrain, px, py)
         for i, ob in enumerate(obstacles):
-            if not _meets(ob, ground, high):  # ground to stand on, or wholly above the robot
+            if not met[i]:  # ground to stand on, or out of the robot's z-range
                 continue
             where = (
                 f"obstacles[{i}] (z {ob.z_min:g} to {ob.height:g} m; the robot standing "
-                f"there reaches z {high:.3f} m)"
+                f"there on ground at z {ground:.3f} m reaches z {robot_top:.3f} m)"
             )
             allowed = (
-                f"allowed: an obstacle at most {STANDABLE_MAX_M:g} m tall to stand on, or "
-                f"one whose bottom is above the robot; move the {label} or the obstacle"
+                f"allowed: ground to stand on (bottom at or below the terrain, top at most "
+                f"{STANDABLE_MAX_M:g} m above it), or an obstacle whose z-range misses the "
+                f"robot's; move the {label} or the obstacle"
             )
             if distance_to(ob, (px, py)) <= 0:
                 raise ScenarioError(

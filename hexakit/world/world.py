@@ -103,6 +103,29 @@ CLEARANCE_WIDEN = 4.0
 """When nothing is within the search radius, it grows by this factor (up to the maximum)."""
 
 
+def standable(z_min: ArrayLike, top: ArrayLike, ground: ArrayLike) -> NDArray[np.bool_]:
+    """Whether an obstacle from ``z_min`` to ``top`` (m, world z) is ground a foot stands on
+    over terrain at height ``ground`` (m, world z): its bottom at or below the terrain
+    (nothing to get under) and its top at most :data:`STANDABLE_MAX_M` above it. The
+    world's one rule for it (:meth:`World.ground_height`, :meth:`World.foot_blocked`, the
+    scenario's start and goal checks); arrays broadcast."""
+    z_lo, z_hi, g = (np.asarray(v, dtype=np.float64) for v in (z_min, top, ground))
+    return np.asarray((z_lo <= g) & (z_hi - g <= STANDABLE_MAX_M))
+
+
+def raise_to_standable(z: FloatArray, prisms: Prisms, x: FloatArray, y: FloatArray) -> FloatArray:
+    """``z`` (n,), the terrain's heights (m, world z) under world points ``x``, ``y`` (n,)
+    (m), raised in place to the top of every :func:`standable` obstacle of ``prisms``
+    whose footprint holds the point: the ground a foot stands on there
+    (:meth:`World.ground_height`). Returns ``z``."""
+    if len(prisms):
+        pts, obs = prisms.containing(x, y)
+        if len(pts):
+            ok = World._standable(prisms, pts, obs, z)
+            np.maximum.at(z, pts[ok], prisms.top[obs[ok]])
+    return z
+
+
 def robot_radius(geometry: HexapodGeometry, stride_margin_m: float = 0.02) -> float:
     """Radius (m) of the robot's collision circle: body and neutral feet, plus a margin."""
     feet = np.hypot(*neutral_feet(geometry)[:, :2].T).max()
@@ -362,8 +385,8 @@ class World:
         p: Prisms, pts: NDArray[np.intp], obs: NDArray[np.intp], ground: FloatArray
     ) -> NDArray[np.bool_]:
         """Which (point, obstacle) pairs are ground to stand on, over terrain ``ground``
-        (``obs`` indexes the obstacles of ``p``)."""
-        return (p.z_min[obs] <= ground[pts]) & (p.top[obs] - ground[pts] <= STANDABLE_MAX_M)
+        (``obs`` indexes the obstacles of ``p``): :func:`standable` of each pair."""
+        return standable(p.z_min[obs], p.top[obs], ground[pts])
 
     def _ground_prisms(self) -> Prisms:
         """The obstacles that can be ground to stand on somewhere over :attr:`terrain` (as
@@ -413,13 +436,7 @@ class World:
             z = np.zeros(len(x))
         else:
             z = np.array(self.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
-        ground = self._ground_prisms()
-        if len(ground):
-            pts, obs = ground.containing(x, y)
-            if len(pts):
-                ok = self._standable(ground, pts, obs, z)
-                np.maximum.at(z, pts[ok], ground.top[obs[ok]])
-        return z
+        return raise_to_standable(z, self._ground_prisms(), x, y)
 
     def foot_blocked(self, points: ArrayLike) -> NDArray[np.bool_]:
         """Where a foot may not be: ``points`` ``(..., 3)`` world frame, m → ``(...)`` bool.

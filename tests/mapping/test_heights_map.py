@@ -89,8 +89,13 @@ def test_a_height_beams_lone_hit_far_off_is_not_acted_on_yet(layout: Observation
     # front_foot alone at 0.8 m: a 6 cm box or ground rising 4 cm (a gentle ramp); free
     # up to it, no obstacle until it is within look_ahead_m (0.6 m).
     assert view_of(seeing(layout, front_foot=0.8), "front") == (1.0, 0.8, False)
-    # The planar sensor's own hit is an obstacle wherever it is, as without height beams.
+    # The planar sensor's own hit is an obstacle wherever it is, as without height beams,
+    # also behind a lone far hit of a height beam.
     assert view_of(seeing(layout, front=0.8, front_foot=0.8), "front") == (0.8, 0.8, True)
+    assert view_of(seeing(layout, front=0.9, front_foot=0.8), "front") == (0.9, 0.9, True)
+    # How far a lone hit is "far" is the navigator's parameter.
+    obs = seeing(layout, front_foot=0.8)
+    assert blocking_view(obs, height_look_ahead_m=0.9).seen.reading("front") == 0.8
 
 
 def test_without_height_beams_the_planar_readings_are_the_map_s() -> None:

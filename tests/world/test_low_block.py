@@ -21,7 +21,7 @@ from hexakit.gait.generator import LANDING_TOLERANCE_M
 from hexakit.geometry import phantomx
 from hexakit.sim import Simulation, load
 from hexakit.world.sensors import FRONT_FOOT_M
-from hexakit.world.world import STANDABLE_MAX_M
+from hexakit.world.world import STANDABLE_MAX_M, standable
 
 LOW_BLOCK = """
 name = "low block 3.7 cm, 0.4 m deep, met at 30 degrees"
@@ -49,9 +49,12 @@ height = 0.037
 
 
 def test_what_the_front_proves_low_a_foot_stands_on() -> None:
-    """The world's ground rule and the beam that proves a step agree (one home)."""
-    assert STANDABLE_MAX_M == MAX_STEP_UP_M
-    assert FRONT_FOOT_M <= STANDABLE_MAX_M
+    """The beam that proves a step low is no higher than what a foot stands on: a top it
+    proves below it is ground the feet stand on, however deep (the world's rule,
+    :func:`~hexakit.world.world.standable`, at the beam's height)."""
+    assert FRONT_FOOT_M <= STANDABLE_MAX_M == MAX_STEP_UP_M
+    assert bool(standable(0.0, FRONT_FOOT_M, 0.0))
+    assert not bool(standable(0.0, STANDABLE_MAX_M + 1e-6, 0.0))
 
 
 def test_iwa_walks_across_a_deep_low_block(tmp_path) -> None:

@@ -284,6 +284,24 @@ def test_a_start_or_goal_in_what_the_robot_meets_is_refused_saying_what_is_allow
         parse_scenario(text, "h.toml")
     from hexakit.world.world import STANDABLE_MAX_M
 
-    allowed = rf"allowed: an obstacle at most {STANDABLE_MAX_M:g} m tall"
+    allowed = rf"allowed: ground to stand on \(.*top at most {STANDABLE_MAX_M:g} m above it"
     with pytest.raises(ScenarioError, match=allowed):
         parse_scenario(text, "h.toml")
+
+
+def test_the_start_check_stands_the_robot_on_what_it_stands_on() -> None:
+    """A plate under the start raises the robot by its height, as the world does: an
+    overhang the robot on the flat ground would pass under (its bottom 1 cm above the
+    standing robot's top) meets the robot on the plate, and is refused."""
+    from hexakit.world.scenario import _standing_top_m
+    from hexakit.world.world import STANDABLE_MAX_M
+
+    over = _standing_top_m() + 0.01  # m: above the robot on flat ground
+    plate = (
+        '[[obstacles]]\nkind = "box"\nx = 0.0\ny = 0.0\nwidth = 0.8\ndepth = 0.8\n'
+        f"height = {STANDABLE_MAX_M}\n"
+    )
+    text = HEIGHTS_AT_THE_ENDS.format(x=0.0, z_min=over, height=0.5)
+    parse_scenario(text, "h.toml")  # on the flat ground: under it
+    with pytest.raises(ScenarioError, match=r"the start \(0.0, 0.0\) is inside obstacles\[0\]"):
+        parse_scenario(text + plate, "h.toml")  # on the plate: into it
