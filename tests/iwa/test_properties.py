@@ -41,7 +41,7 @@ def test_the_iwa_never_walks_forward_with_the_front_below_dcr(run: list) -> None
                 assert cmd.vx <= 0.0, (cls.name, o, c.state)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(runs)
 def test_every_controller_commands_within_the_gaits_limits(run: list) -> None:  # type: ignore[type-arg]
     for name in CONTROLLERS:

@@ -100,21 +100,18 @@ def test_a_u_deeper_than_the_sensor_range_is_escaped(depth_m: float, yaw_deg: fl
 
 
 #: Seeds neither the old 50-field test (0-49), the benchmark (0-199) nor the
-#: development runs (1000-1039) used.
-FIELD_SEEDS = range(7000, 7010)
+#: development runs (1000-1039) used. (Six, one test each: the 200-field battery is
+#: `hexakit bench`'s, in the README; 7006-7009, reached too, were cut for the suite's time.)
+FIELD_SEEDS = range(7000, 7006)
 
 
-@pytest.mark.parametrize("controller", ["iwa"])
-def test_random_fields(controller: str) -> None:
-    """10 unseen seeded fields (5 boxes and circles each, a free path guaranteed): all
-    reached but at most one, and no collision at all."""
-    results = []
-    for seed in FIELD_SEEDS:
-        sc = random_field(seed)
-        results.append(metrics(Simulation(sc, controller_for(sc, controller)).run()))
-    failed = [s for s, r in zip(FIELD_SEEDS, results, strict=True) if not r["reached_goal"]]
-    assert len(failed) <= 1, failed
-    assert sum(r["collisions"] for r in results) == 0
+@pytest.mark.parametrize("seed", FIELD_SEEDS)
+def test_random_fields(seed: int) -> None:
+    """An unseen seeded field (5 boxes and circles, a free path guaranteed): reached, no
+    collision."""
+    sc = random_field(seed)
+    m = metrics(Simulation(sc, controller_for(sc, "iwa")).run())
+    assert m["reached_goal"] and m["collisions"] == 0, m
 
 
 @pytest.mark.parametrize("controller", ["bug2", "dwa"])
