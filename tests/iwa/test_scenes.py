@@ -22,15 +22,22 @@ FIRST_TURN = {"front": "TURN_LEFT", "front-right": "TURN_LEFT", "front-left": "T
 IWAS = ("iwa-paper", "iwa")
 
 
+#: The tests that share :func:`run`'s runs go to one pytest-xdist worker (``--dist
+#: loadgroup`` in pyproject.toml), so each scene is simulated once per controller.
+SHARED_RUNS = pytest.mark.xdist_group("paper-scene-runs")
+
+
 @functools.cache
 def run(name: str | Path, controller: str = "iwa") -> tuple[SimLog, list]:  # type: ignore[type-arg]
-    """Each scene is simulated once per controller and session; shared by the tests."""
+    """Each scene is simulated once per controller and session (per worker: the tests
+    that call it are in :data:`SHARED_RUNS`); shared by the tests."""
     sc = load_scenario(name)
     c = controller_for(sc, controller)
     log = Simulation(sc, c).run()
     return log, list(getattr(c, "events", []))
 
 
+@SHARED_RUNS
 @pytest.mark.parametrize("controller", IWAS)
 @pytest.mark.parametrize("name", list(SCENES["iwa"]))
 def test_paper_scene_goal_reached_without_collision(name: str, controller: str) -> None:
@@ -42,6 +49,7 @@ def test_paper_scene_goal_reached_without_collision(name: str, controller: str) 
     assert "ASSESS" in [e.to_mode for e in events]  # the paper's halt and assess is logged
 
 
+@SHARED_RUNS
 @pytest.mark.parametrize("controller", IWAS)
 @pytest.mark.parametrize("name", list(FIRST_TURN))
 def test_paths_turn_as_fig9_describes(name: str, controller: str) -> None:
@@ -83,6 +91,7 @@ def u_shape(depth_m: float, goal_behind_m: float, yaw_deg: float = 0.0) -> str:
     return text
 
 
+@SHARED_RUNS
 def test_a_dead_end_is_escaped() -> None:
     log, _ = run(Path(__file__).parent / "dead_end.toml")
     m = metrics(log)
@@ -114,6 +123,7 @@ def test_random_fields(seed: int) -> None:
     assert m["reached_goal"] and m["collisions"] == 0, m
 
 
+@SHARED_RUNS
 @pytest.mark.parametrize("controller", ["bug2", "dwa"])
 def test_the_baselines_pass_a_single_obstacle(controller: str) -> None:
     log, _ = run("front", controller)
@@ -134,6 +144,7 @@ def _story(events: list) -> list[tuple[str, str]]:  # type: ignore[type-arg]
     return _firsts([e._asdict() for e in events])
 
 
+@SHARED_RUNS
 def test_b_front_right_reverses_and_side_steps_away_from_the_right() -> None:
     """Fig. 9(b): forward, backward (R1) and lateral (R3) movements, as the paper says:
     assess, turn left (the right is nearer), walk back when too close, step left."""
@@ -150,6 +161,7 @@ def test_b_front_right_reverses_and_side_steps_away_from_the_right() -> None:
     assert "SIDESTEP_RIGHT" not in {e.to_mode for e in events}  # it steps away from the right
 
 
+@SHARED_RUNS
 def test_c_front_left_mirrors_b() -> None:
     from hexakit.report import mirrored
 
@@ -160,6 +172,7 @@ def test_c_front_left_mirrors_b() -> None:
     assert "SIDESTEP_LEFT" not in {e.to_mode for e in c}
 
 
+@SHARED_RUNS
 def test_b_is_no_longer_a_itself() -> None:
     """The issue's finding: (b)'s path was (a)'s, the right obstacle never mattered."""
     a, _ = run("front", "iwa-paper")
@@ -168,6 +181,7 @@ def test_b_is_no_longer_a_itself() -> None:
     assert not np.allclose(a.pose[:n, :2], b.pose[:n, :2])
 
 
+@SHARED_RUNS
 def test_confined_iwa_paper_does_not_escape_and_iwa_does() -> None:
     """The paper's §5 limit: in front, right and left at once. The paper's rules assess
     and turn inside the U again and again for the whole run; the extended IWA's boundary following

@@ -17,7 +17,7 @@ import pytest
 
 from hexakit.iwa import IWA, Observation, PaperIWA
 from hexakit.iwa.paper import Mode, Transition, TransitionError, rule_of
-from tests.iwa.test_scenes import run
+from tests.iwa.test_scenes import SHARED_RUNS, run
 
 NAMES = ("front", "R1", "R2", "R3", "L1", "L2", "L3")
 GOAL = (3.0, 0.0, 0.25)
@@ -109,6 +109,7 @@ def test_a_change_outside_the_table_is_refused() -> None:
         c._enter(Mode.REVERSE, obs, "R9: no such rule")
 
 
+@SHARED_RUNS
 @pytest.mark.parametrize("controller", ["iwa-paper", "iwa"])
 @pytest.mark.parametrize("scene", ["front-right", "front-left"])
 def test_the_scenes_events_are_rows_of_the_table(scene: str, controller: str) -> None:
