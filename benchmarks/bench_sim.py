@@ -81,7 +81,11 @@ def profile(scenario_name: str) -> None:
     sim.run()
     prof.disable()
     stats = pstats.Stats(prof).stats  # type: ignore[attr-defined]
-    step_total = next(v[3] for k, v in stats.items() if k[0].endswith("sim.py") and k[2] == "step")
+    step_total = next(
+        v[3]
+        for k, v in stats.items()
+        if k[0].endswith(("sim.py", "sim/loop.py")) and k[2] == "step"
+    )
     print("where the time goes (cumulative, under the profiler, share of Simulation.step):")
     for label, key in STAGES.items():
         path, func = key.split(":")
@@ -100,18 +104,18 @@ CLOCKED = [
     ("hexakit.gait.generator", "GaitGenerator._pose_goal", "  levelling"),
     ("hexakit.gait.generator", "GaitGenerator._margin", "  stability margin of a new pose"),
     ("hexakit.control.joints", "JointBank.advance", "PID + servo (10 periods, 18 joints)"),
-    ("hexakit.sim", "stance_load_torque", "gravity load (J^T f)"),
-    ("hexakit.sim", "robot_points", "joint points (FK of the actual joints)"),
-    ("hexakit.sim", "_rest", "ground contact (how the body rests)"),
-    ("hexakit.sim", "fit_rigid_2d", "stance odometry (rigid 2D fit)"),
-    ("hexakit.sim", "_band", "body height band"),
+    ("hexakit.sim.loop", "stance_load_torque", "gravity load (J^T f)"),
+    ("hexakit.sim.loop", "robot_points", "joint points (FK of the actual joints)"),
+    ("hexakit.sim.loop", "_rest", "ground contact (how the body rests)"),
+    ("hexakit.sim.loop", "fit_rigid_2d", "stance odometry (rigid 2D fit)"),
+    ("hexakit.sim.loop", "_band", "body height band"),
     ("hexakit.world.world", "World.step", "world step (pymunk)"),
     ("hexakit.world.world", "World.clearance", "clearance query (pymunk)"),
     ("hexakit.world.world", "World.set_robot_band", "obstacles the band meets"),
     ("hexakit.world.world", "World._ground_height", "ground height (gait, contact, footholds)"),
     ("hexakit.world.world", "World.foot_blocked", "footholds in obstacles"),
     ("hexakit.world.sensors", "ProximitySensors.distances", "sensors (ray casts, 20 Hz)"),
-    ("hexakit.sim", "Simulation._observe", "observation for the controller"),
+    ("hexakit.sim.loop", "Simulation._observe", "observation for the controller"),
 ]
 
 

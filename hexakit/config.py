@@ -195,11 +195,14 @@ class TableReader:
             )
 
 
-def read_dataclass(cls: type[T], reader: TableReader, skip: tuple[str, ...] = ()) -> T:
+def read_dataclass(
+    cls: type[T], reader: TableReader, skip: tuple[str, ...] = (), base: T | None = None
+) -> T:
     """An instance of the frozen dataclass ``cls``, its fields read from ``reader``.
 
     Each field's kind (float, int, bool, str) is that of its default, so the dataclass
-    is the one home of its defaults; a field absent from the table keeps its default.
+    is the one home of its defaults; a field absent from the table keeps its default,
+    or its value in ``base`` (an instance read before: keys on top of keys, each read once).
     Unknown keys are refused. Range checks are the dataclass's own (``__post_init__``
     raising :class:`~hexakit.errors.InputError`); their message is re-raised naming the
     source. ``skip`` names keys the caller has read already (e.g. ``name``).
@@ -208,10 +211,12 @@ def read_dataclass(cls: type[T], reader: TableReader, skip: tuple[str, ...] = ()
         raise TypeError(f"{cls!r} is not a dataclass")
     values: dict[str, Any] = {}
     names = tuple(f.name for f in dataclasses.fields(cls) if f.init)
-    defaults = cls()
+    defaults = cls() if base is None else base
     for name in names:
         if name not in reader.table:
             reader.used.add(name)
+            if base is not None:
+                values[name] = getattr(base, name)
             continue
         default = getattr(defaults, name)
         if isinstance(default, bool):

@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from hexakit.errors import InputError
 from hexakit.files import write_atomically
 from hexakit.geometry import LEG_NAMES, HexapodGeometry, LegGeometry, phantomx
+from hexakit.kinematics.support import stability_margin
 from hexakit.mapping.grid import MapSnapshot
 
 FloatArray = NDArray[np.float64]
@@ -86,6 +87,97 @@ MAX_LOG_MEMBER_BYTES_PER_TICK = 1024
 """A log member holds at most this many bytes per tick (the widest, the state names)."""
 MAX_LOG_TEXT_BYTES = 64 * 2**20
 """A log's text members (scenario, meta, events) hold at most this many bytes."""
+
+
+MAX_RESERVED_TICKS = 720_000
+"""The most log rows reserved at the start of a run (two simulated hours at 100 Hz)."""
+
+
+class LogColumns:
+    """The log's columns, preallocated for the whole run and filled tick by tick (the
+    loop writes one row per gait tick; :class:`SimLog` is made from them at the end).
+
+    Memory grows with the ticks actually written (``np.empty`` pages are touched only
+    when filled), and building the log at the end slices these arrays instead of
+    copying lists of rows, so the peak stays near the size of the log itself.
+    """
+
+    def __init__(self, capacity: int, n_sensors: int) -> None:
+        c = max(capacity, 1)
+        self.n = 0
+        self.t = np.empty(c)
+        self.pose = np.empty((c, 6))  # x, y, z, roll, pitch, yaw
+        self.twist = np.empty((c, 3))
+        self.command = np.empty((c, 7))
+        self.joint_target = np.empty((c, 6, 3))
+        self.joint_angle = np.empty((c, 6, 3))
+        self.joint_velocity = np.empty((c, 6, 3))
+        self.feet_body = np.empty((c, 6, 3))
+        self.stance = np.empty((c, 6), dtype=bool)
+        self.readings = np.empty((c, n_sensors))
+        self.state = np.empty(c, dtype=np.int16)
+        self.clearance = np.empty(c)
+        self.clipped = np.empty(c, dtype=bool)
+        self.margin = np.empty(c)  # filled a block of BLOCK_TICKS rows at a time
+        # The feet and the centre of mass seen from above (heading frame) of the rows of
+        # the block not yet done: the margin is computed a block at a time, vectorised,
+        # rather than kept as 14 more numbers a row (37 MB an hour).
+        self.block = BLOCK_TICKS  # rows per block of the margin
+        self.feet_heading = np.empty((self.block, 6, 2))
+        self.com_xy = np.empty((self.block, 2))
+        self.block_start = 0  # the first row of the block not yet done
+        self.state_names: dict[str, int] = {}
+
+    _ARRAYS = (
+        "t",
+        "pose",
+        "twist",
+        "command",
+        "joint_target",
+        "joint_angle",
+        "joint_velocity",
+        "feet_body",
+        "stance",
+        "readings",
+        "state",
+        "clearance",
+        "clipped",
+        "margin",
+    )
+
+    def _grow(self) -> None:
+        for name in self._ARRAYS:
+            a = getattr(self, name)
+            bigger = np.empty((2 * len(a), *a.shape[1:]), dtype=a.dtype)
+            bigger[: len(a)] = a
+            setattr(self, name, bigger)
+
+    def state_code(self, state: str) -> int:
+        code = self.state_names.get(state)
+        if code is None:
+            code = self.state_names[state] = len(self.state_names)
+        return code
+
+    def states(self) -> NDArray[np.str_]:
+        names = np.array(sorted(self.state_names, key=self.state_names.__getitem__) or [""])
+        return names[self.state[: self.n]]
+
+    def next_row(self) -> int:
+        if self.n == len(self.t):
+            self._grow()
+        return self.n
+
+    def margins(self, rows: int) -> None:
+        """The stability margin of the block's rows up to ``rows`` (of the supporting
+        feet, projected along gravity); a full block is done and the next one begins."""
+        i = self.block_start
+        m = rows - i
+        if m > 0:
+            self.margin[i:rows] = stability_margin(
+                self.feet_heading[:m], self.stance[i:rows], self.com_xy[:m]
+            )
+        if m == self.block:
+            self.block_start = rows
 
 
 def _read_maps(data: Any, bad: str) -> list[MapSnapshot]:

@@ -514,7 +514,6 @@ def test_statistics_in_blocks_equal_the_whole(monkeypatch: pytest.MonkeyPatch) -
     whole = sim.run(1.0)
     rms = float(np.degrees(np.sqrt(np.mean((whole.joint_target - whole.joint_angle) ** 2))))
     monkeypatch.setattr(hexakit.simlog, "BLOCK_TICKS", 7)
-    monkeypatch.setattr(hexakit.sim, "BLOCK_TICKS", 7)
     blocks = Simulation(load_scenario("front")).run(1.0)
     m = hexakit.simlog.metrics(blocks)
     assert m["rms_tracking_error_deg"] == round(rms, 6)

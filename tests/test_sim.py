@@ -323,11 +323,11 @@ def test_the_margin_done_block_by_block_is_the_margin_of_the_whole_run(
     """The log keeps the stability margin a block of rows at a time (not the feet seen
     from above for every row): blocks of 64 rows give the numbers one block of the whole
     run gives, and a log taken mid-run holds the rows so far."""
-    import hexakit.sim as sim_module
+    import hexakit.simlog as simlog_module
 
     config = SimConfig(max_steps=300)
     whole = Simulation(load_scenario("front-right"), config=config).run()
-    monkeypatch.setattr(sim_module, "BLOCK_TICKS", 64)
+    monkeypatch.setattr(simlog_module, "BLOCK_TICKS", 64)
     sim = Simulation(load_scenario("front-right"), config=config)
     for _ in range(100):
         sim.step()
@@ -336,3 +336,30 @@ def test_the_margin_done_block_by_block_is_the_margin_of_the_whole_run(
     np.testing.assert_array_equal(blocks.stability_margin, whole.stability_margin)
     np.testing.assert_array_equal(early, whole.stability_margin[:100])
     assert np.isfinite(whole.stability_margin).all() and whole.stability_margin.min() > 0
+
+
+def test_step_returns_the_record_of_its_tick() -> None:
+    """``step()`` says what happened in the tick: its index and time, the pose and twist
+    the log holds for that row, the supporting feet, whether the sensors read, the new
+    contacts, and at the last tick why the run ended; after the end it is not stepped."""
+    sc = parse_scenario(WALL.format(duration=8.0), "wall")
+    sim = Simulation(sc, FixedCommand(command=MotionCommand.forward(0.1)))
+    ticks = []
+    while tick := sim.step():
+        ticks.append(tick)
+    ticks.append(tick)
+    log = sim.log()
+    assert [t.index for t in ticks] == list(range(1, len(log.t) + 1))
+    np.testing.assert_array_equal([t.t_s for t in ticks], log.t)
+    np.testing.assert_array_equal([t.pose for t in ticks], log.pose)
+    np.testing.assert_array_equal([t.twist for t in ticks], log.twist)
+    np.testing.assert_array_equal([t.support for t in ticks], log.stance)
+    np.testing.assert_array_equal([t.clearance_m for t in ticks], log.clearance)
+    every = SimConfig().sensor_every
+    assert [t.sensed for t in ticks] == [i % every == 0 for i in range(len(ticks))]
+    assert sum(t.contacts for t in ticks) == len(log.collisions) > 0  # it walks into the wall
+    assert not any(t.done for t in ticks[:-1]) and ticks[-1].done
+    assert [t.stop_reason for t in ticks[:-1]] == [None] * (len(ticks) - 1)
+    assert ticks[-1].stop_reason == log.stop_reason == "duration"
+    again = sim.step()
+    assert again is ticks[-1] and not again and sim.tick == len(log.t)

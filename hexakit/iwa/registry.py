@@ -80,14 +80,18 @@ def make_params(
     source: str = "<memory>",
     error: type[HexakitError] = InputError,
     where: str = "controller",
+    base: Any = None,
 ) -> Any:
     """The ``Params`` of controller ``name`` from ``table`` (defaults for absent keys).
 
     Every key must be a parameter of that controller; types and ranges are checked, and
-    a refusal names ``source``, the key and what is allowed.
+    a refusal names ``source``, the key and what is allowed. ``base``: a ``Params`` read
+    before (a scenario's ``[controller]`` table) whose values the absent keys keep, so
+    ``--param`` overrides go on top of the file's keys, each key read once.
     """
     cls = controller_class(name, source, error)
-    return read_dataclass(cls.Params, TableReader(source, dict(table or {}), where, error))
+    reader = TableReader(source, dict(table or {}), where, error)
+    return read_dataclass(cls.Params, reader, base=base)
 
 
 def make_controller(
@@ -97,8 +101,18 @@ def make_controller(
     error: type[HexakitError] = InputError,
 ) -> Controller:
     """A new controller ``name`` (None: the default) with parameters from ``table``."""
-    cls = controller_class(name, source, error)
-    controller: Controller = cls(make_params(name, table, source, error))
+    return controller_from_params(name, make_params(name, table, source, error))
+
+
+def controller_from_params(name: str | None, params: Any) -> Controller:
+    """A new controller ``name`` (None: the default) with its ``Params`` already read
+    (:func:`make_params`): nothing is validated twice."""
+    cls = controller_class(name)
+    if not isinstance(params, cls.Params):
+        raise InputError(
+            f"controller {cls.name!r} takes a {cls.Params.__name__}, got {type(params).__name__}"
+        )
+    controller: Controller = cls(params)
     return controller
 
 

@@ -357,7 +357,7 @@ class CommandBoard:
         t0 = time.perf_counter()
         alive = not self.sim.done
         for _ in range(ticks):
-            alive = self.sim.step()
+            alive = not self.sim.step().done
             x, y, _ = self.sim.world.pose
             self.path.append((x, y))
             if not alive:

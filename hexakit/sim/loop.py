@@ -1,4 +1,5 @@
-"""The closed loop: sensors → controller → gait → IK → PID/servo → FK → odometry → world.
+"""The closed loop of one robot: sensors → controller → gait → IK → PID/servo → FK →
+contact → odometry → world, stepped at fixed rates.
 
 One gait tick (``SimConfig.gait_dt_s``, 100 Hz by default)::
 
@@ -17,16 +18,19 @@ The body moves because its supporting feet push, computed from the joints as the
 really are (tracking error included), not because the command says so. Which feet
 support it, and its height, roll and pitch, come from the feet and the ground under
 them (:mod:`hexakit.kinematics.contact`): a rigid body rests on its lowest feet that hold
-the centre of mass, whatever the gait's stance flags say. The ground is the scenario's
-terrain (:meth:`Simulation._ground_height`). Every rate is fixed; a run
-goes to the scenario's duration (or an optional step cap, :attr:`SimConfig.max_steps`)
-and ends early at the goal; its log says which (``stop_reason``) and how it was made
-(:meth:`Simulation.meta`), so that :func:`replay` repeats it exactly.
+the centre of mass, whatever the gait's stance flags say. The ground is the world's
+(:meth:`hexakit.world.World.ground_height`: the terrain, raised onto obstacles low
+enough to stand on). Every rate is fixed; a run goes to the scenario's duration (or an
+optional step cap, :attr:`SimConfig.max_steps`) and ends early at the goal; its log says
+which (``stop_reason``) and how it was made (:meth:`Simulation.meta`), so that
+:func:`~hexakit.sim.replay` repeats it exactly. :meth:`Simulation.step` returns what
+happened in the tick (:class:`Tick`).
 
-:func:`run_batch` steps many runs together, tick by tick: each run's sensors,
-controller and gait (:meth:`Simulation._before_joints`), then every robot's joints in
-one bank and their joint points in one call, then each run's contact, odometry, world
-and log row (:meth:`Simulation._after_joints`); each log is the log of its run alone.
+:func:`~hexakit.sim.run_batch` steps many runs together, tick by tick: each run's
+sensors, controller and gait (:meth:`Simulation._before_joints`), then every robot's
+joints in one bank and their joint points in one call, then each run's contact,
+odometry, world and log row (:meth:`Simulation._after_joints`); each log is the log of
+its run alone.
 """
 
 from __future__ import annotations
@@ -35,23 +39,16 @@ import dataclasses
 import json
 import math
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexakit import __version__
-from hexakit.control import (
-    AdvanceResult,
-    JointBank,
-    PIDGains,
-    advance_together,
-    stance_load_torque,
-)
-from hexakit.errors import HexakitError, InputError, ScenarioError
+from hexakit.control import AdvanceResult, JointBank, PIDGains, stance_load_torque
+from hexakit.errors import HexakitError, InputError
 from hexakit.gait import (
     GaitConfig,
     GaitGenerator,
@@ -63,7 +60,6 @@ from hexakit.gait import (
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
-from hexakit.iwa.registry import DEFAULT_CONTROLLER, make_controller, make_params
 from hexakit.kinematics.body import (
     _band,
     _plate_corners,
@@ -74,263 +70,73 @@ from hexakit.kinematics.body import (
 )
 from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
 from hexakit.kinematics.odometry import fit_rigid_2d
-from hexakit.kinematics.support import stability_margin
 from hexakit.mapping.grid import MapSnapshot
 from hexakit.planar import to_world, to_world_xy
-from hexakit.simlog import BLOCK_TICKS, SimLog, metrics, save_outputs
-from hexakit.world import FlatGround, ProximitySensors, Scenario, World, load_scenario
+from hexakit.sim.assembly import controller_for
+from hexakit.sim.config import SimConfig
+from hexakit.simlog import MAX_RESERVED_TICKS, LogColumns, SimLog
+from hexakit.world import FlatGround, ProximitySensors, Scenario, World
 from hexakit.world.scenario import MAX_DURATION_S
 from hexakit.world.sensors import HEIGHT_BEAMS
 
-__all__ = [
-    "SimConfig",
-    "SimLog",
-    "Simulation",
-    "body_band",
-    "controller_for",
-    "fit_rigid_2d",
-    "load",
-    "metrics",
-    "replay",
-    "run_batch",
-    "save_outputs",
-]
+__all__ = ["Simulation", "Tick", "gains_dict", "gains_from_dict", "geometry_dict"]
 
 FloatArray = NDArray[np.float64]
-
-
-_RATE_BOUNDS_S = {"gait_dt_s": (1e-4, 0.1), "servo_dt_s": (1e-5, 0.1), "sensor_dt_s": (1e-4, 1.0)}
-"""The periods a :class:`SimConfig` accepts (s): from 10 kHz (100 kHz for the servo) down
-to 10 Hz (1 Hz for the sensors)."""
-
-
-@dataclass(frozen=True)
-class SimConfig:
-    """Every rate of the loop, and its bounds.
-
-    Attributes
-    ----------
-    gait_dt_s : float, s
-        Period of the gait, IK, odometry and world step (100 Hz).
-    servo_dt_s : float, s
-        Period of the PID and servo (1 kHz); ``gait_dt_s`` is a whole multiple of it.
-    sensor_dt_s : float, s
-        Period of the sensors and the controller (20 Hz); a whole multiple of ``gait_dt_s``.
-    world_substeps : int
-        pymunk steps per gait tick (pymunk wants a fixed step; more is stiffer contact).
-    gravity_load : bool
-        Load the stance legs' joints with the body's weight (τ = Jᵀ·f).
-    max_steps : int or None
-        A cap on gait ticks per run; None (the default) runs to the scenario's duration.
-        A run the cap cuts short says so: its log's ``stop_reason`` is ``"max_steps"``.
-    map_snapshot_s : float, s
-        How often the map of a controller that builds one (it has ``map_snapshot(t_s)``,
-        e.g. the navigator) is kept in the log (:attr:`SimLog.maps`); and at the end.
-    seed : int
-        Seed (>= 0) of the run's random generator. It draws the sensor noise
-        (``[sensors] noise_std_m``), and nothing else: in a scene without noise (the
-        built-in ones) every seed gives the same run.
-    """
-
-    gait_dt_s: float = 0.01
-    servo_dt_s: float = 0.001
-    sensor_dt_s: float = 0.05
-    world_substeps: int = 1
-    gravity_load: bool = True
-    max_steps: int | None = None
-    seed: int = 0
-    map_snapshot_s: float = 5.0
-
-    def __post_init__(self) -> None:
-        for name in ("gait_dt_s", "servo_dt_s", "sensor_dt_s"):
-            v = getattr(self, name)
-            lo, hi = _RATE_BOUNDS_S[name]
-            if isinstance(v, bool) or not isinstance(v, int | float) or not lo <= v <= hi:
-                raise InputError(
-                    f"SimConfig.{name} must be a time from {lo:g} s to {hi:g} s, got {v!r}"
-                )
-        for small, big in (("servo_dt_s", "gait_dt_s"), ("gait_dt_s", "sensor_dt_s")):
-            ratio = getattr(self, big) / getattr(self, small)
-            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-                raise InputError(
-                    f"SimConfig.{big} ({getattr(self, big)} s) must be a whole multiple of "
-                    f"{small} ({getattr(self, small)} s)"
-                )
-        for name, top in (("world_substeps", 100), ("max_steps", 10**9)):
-            v = getattr(self, name)
-            if v is None and name == "max_steps":
-                continue
-            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= top:
-                raise InputError(f"SimConfig.{name} must be a whole number from 1 to {top}")
-        if not (
-            isinstance(self.map_snapshot_s, int | float) and 0.05 <= self.map_snapshot_s <= 86400
-        ):
-            raise InputError(
-                "SimConfig.map_snapshot_s must be from 0.05 s to 86400 s, "
-                f"got {self.map_snapshot_s!r}"
-            )
-        if not isinstance(self.gravity_load, bool):
-            raise InputError(
-                f"SimConfig.gravity_load must be true or false, got {self.gravity_load!r}"
-            )
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise InputError(f"SimConfig.seed must be a whole number >= 0, got {self.seed!r}")
-
-    @property
-    def servo_substeps(self) -> int:
-        """Servo periods per gait tick."""
-        return round(self.gait_dt_s / self.servo_dt_s)
-
-    @property
-    def sensor_every(self) -> int:
-        """Gait ticks per sensor (and controller) period."""
-        return round(self.sensor_dt_s / self.gait_dt_s)
-
-
-def controller_for(
-    scenario: Scenario,
-    name: str | None = None,
-    overrides: Mapping[str, Any] | None = None,
-    source: str = "--param",
-) -> Controller:
-    """The controller a scenario asks for (its ``[controller]`` table), or ``name`` instead.
-
-    The table's keys are that controller's parameters; they apply when ``name`` is None
-    or names the table's controller. ``overrides`` (from ``--param KEY=VALUE``) go on
-    top, checked the same way. A table without ``name`` means the default controller
-    (:data:`~hexakit.iwa.registry.DEFAULT_CONTROLLER`).
-    """
-    table = scenario.controller
-    file_name = table.name if table.name is not None else DEFAULT_CONTROLLER
-    chosen = file_name if name is None else name
-    params: dict[str, Any] = {}
-    if chosen == file_name:
-        make_params(chosen, table.params, table.source, ScenarioError)  # the file's own keys
-        params.update(table.params)
-    if overrides:
-        make_params(chosen, overrides, source, InputError)
-        params.update(overrides)
-    return make_controller(chosen, params, source)
-
-
-def load(name_or_path: str | Path) -> Scenario:
-    """A scenario (built-in name, file path, or ``-`` for standard input), fully checked.
-
-    :func:`hexakit.world.load_scenario` checks everything the world knows; this also
-    checks the ``[controller]`` table against that controller's parameters, so a bad
-    controller key is refused when the file is read.
-    """
-    scenario = load_scenario(name_or_path)
-    table = scenario.controller
-    make_params(table.name, table.params, table.source, ScenarioError)
-    return scenario
-
+BoolArray = NDArray[np.bool_]
 
 _FEW_POINTS = 8
 """Up to this many points, a planar transform in plain floats beats numpy's."""
 
 
-MAX_RESERVED_TICKS = 720_000
-"""The most log rows reserved at the start of a run (two simulated hours at 100 Hz)."""
+@dataclass(frozen=True)
+class Tick:
+    """What happened in one gait tick of one run (world frame, REP 103; SI units).
 
-
-class _Columns:
-    """The log's columns, preallocated for the whole run and filled tick by tick.
-
-    Memory grows with the ticks actually written (``np.empty`` pages are touched only
-    when filled), and building the log at the end slices these arrays instead of
-    copying lists of rows, so the peak stays near the size of the log itself.
+    True while the run goes on (``while sim.step(): ...``), False at its last tick.
     """
 
-    def __init__(self, capacity: int, n_sensors: int) -> None:
-        c = max(capacity, 1)
-        self.n = 0
-        self.t = np.empty(c)
-        self.pose = np.empty((c, 6))  # x, y, z, roll, pitch, yaw
-        self.twist = np.empty((c, 3))
-        self.command = np.empty((c, 7))
-        self.joint_target = np.empty((c, 6, 3))
-        self.joint_angle = np.empty((c, 6, 3))
-        self.joint_velocity = np.empty((c, 6, 3))
-        self.feet_body = np.empty((c, 6, 3))
-        self.stance = np.empty((c, 6), dtype=bool)
-        self.readings = np.empty((c, n_sensors))
-        self.state = np.empty(c, dtype=np.int16)
-        self.clearance = np.empty(c)
-        self.clipped = np.empty(c, dtype=bool)
-        self.margin = np.empty(c)  # filled a block of BLOCK_TICKS rows at a time
-        # The feet and the centre of mass seen from above (heading frame) of the rows of
-        # the block not yet done: the margin is computed a block at a time, vectorised,
-        # rather than kept as 14 more numbers a row (37 MB an hour).
-        self.feet_heading = np.empty((BLOCK_TICKS, 6, 2))
-        self.com_xy = np.empty((BLOCK_TICKS, 2))
-        self.block_start = 0  # the first row of the block not yet done
-        self.state_names: dict[str, int] = {}
+    index: int
+    """Ticks done, this one included (1 after the first)."""
+    t_s: float
+    """Simulated time at the end of the tick, s."""
+    pose: tuple[float, ...]
+    """(x, y, z, roll, pitch, yaw) of the body at the end of the tick: m, world frame, rad."""
+    twist: tuple[float, float, float]
+    """(vx, vy, wz) the supporting feet gave the body, m/s and rad/s, heading frame."""
+    support: BoolArray
+    """(6,) the feet bearing the body (ground contact from the feet)."""
+    sensed: bool
+    """The sensors read and the controller decided at the start of this tick."""
+    state: str
+    """The controller's state (mode) after the tick."""
+    clearance_m: float
+    """Distance from the body to the nearest obstacle it can meet, m."""
+    contacts: int
+    """Contacts with obstacles that began in this tick."""
+    done: bool
+    """The run ended with this tick."""
+    stop_reason: str | None
+    """Why it ended (:data:`hexakit.simlog.STOP_REASONS`), None while it goes on."""
 
-    _ARRAYS = (
-        "t",
-        "pose",
-        "twist",
-        "command",
-        "joint_target",
-        "joint_angle",
-        "joint_velocity",
-        "feet_body",
-        "stance",
-        "readings",
-        "state",
-        "clearance",
-        "clipped",
-        "margin",
-    )
-
-    def _grow(self) -> None:
-        for name in self._ARRAYS:
-            a = getattr(self, name)
-            bigger = np.empty((2 * len(a), *a.shape[1:]), dtype=a.dtype)
-            bigger[: len(a)] = a
-            setattr(self, name, bigger)
-
-    def state_code(self, state: str) -> int:
-        code = self.state_names.get(state)
-        if code is None:
-            code = self.state_names[state] = len(self.state_names)
-        return code
-
-    def states(self) -> NDArray[np.str_]:
-        names = np.array(sorted(self.state_names, key=self.state_names.__getitem__) or [""])
-        return names[self.state[: self.n]]
-
-    def next_row(self) -> int:
-        if self.n == len(self.t):
-            self._grow()
-        return self.n
-
-    def margins(self, rows: int) -> None:
-        """The stability margin of the block's rows up to ``rows`` (of the supporting
-        feet, projected along gravity); a full block is done and the next one begins."""
-        i = self.block_start
-        m = rows - i
-        if m > 0:
-            self.margin[i:rows] = stability_margin(
-                self.feet_heading[:m], self.stance[i:rows], self.com_xy[:m]
-            )
-        if m == BLOCK_TICKS:
-            self.block_start = rows
+    def __bool__(self) -> bool:
+        return not self.done
 
 
-def _geometry_dict(geometry: HexapodGeometry) -> dict[str, Any]:
+def geometry_dict(geometry: HexapodGeometry) -> dict[str, Any]:
+    """The robot's geometry as a JSON-able dict (a log's record of how it was made)."""
     return dataclasses.asdict(geometry)
 
 
-def _gains_dict(gains: PIDGains) -> dict[str, Any]:
+def gains_dict(gains: PIDGains) -> dict[str, Any]:
+    """The PID gains as a JSON-able dict; :func:`gains_from_dict` reads it back."""
     return {
         f.name: np.asarray(getattr(gains, f.name), dtype=float).tolist()
         for f in dataclasses.fields(gains)
     }
 
 
-def _gains_from_dict(d: Mapping[str, Any]) -> PIDGains:
+def gains_from_dict(d: Mapping[str, Any]) -> PIDGains:
+    """The PID gains of :func:`gains_dict`'s dict."""
     return PIDGains(
         kp=tuple(d["kp"]),
         ki=tuple(d["ki"]),
@@ -430,7 +236,10 @@ class Simulation:
         self.reached_goal = False
         self.time_to_goal_s = math.nan
         self.stop_reason = "duration"
-        self._cols = _Columns(self._capacity(), len(self.sensors.names))
+        self.last_tick: Tick | None = None
+        """The record of the last tick stepped (None before the first)."""
+        self._contacts_seen = 0
+        self._cols = LogColumns(self._capacity(), len(self.sensors.names))
         self.maps: list[MapSnapshot] = []
         self._next_map_s = 0.0
         self._wall = 0.0
@@ -499,16 +308,22 @@ class Simulation:
         points = np.stack([wx, wy, self._ground_height(wx, wy)], axis=-1)
         return np.asarray(~self.world.foot_blocked(points))
 
-    def step(self) -> bool:
-        """One gait tick; False once the run is over (goal, duration or step cap)."""
+    def step(self) -> Tick:
+        """One gait tick: what happened in it (:class:`Tick`).
+
+        Once the run is over (goal, duration or step cap) the run is not stepped again:
+        the last tick's record comes back, its ``done`` True. A :class:`Tick` is true while
+        the run goes on, so ``while sim.step(): ...`` runs a simulation to its end."""
         if self.done:
-            return False
+            if self.last_tick is None:  # pragma: no cover - done only after a tick
+                raise HexakitError("the simulation is over before its first tick")
+            return self.last_tick
         t0 = time.perf_counter()
         out, load = self._before_joints()
         res = self.joints.advance(out.joints, self.config.servo_substeps, load)
-        self._after_joints(out, res, robot_points(res.theta, self.geometry))
+        tick = self._after_joints(out, res, robot_points(res.theta, self.geometry))
         self._wall += time.perf_counter() - t0
-        return not self.done
+        return tick
 
     def _before_joints(self) -> tuple[GaitOutput, FloatArray | float]:
         """The tick up to the joints: sensors and controller (at their period), the gait's
@@ -531,11 +346,13 @@ class Simulation:
         )
         return out, load
 
-    def _after_joints(self, out: GaitOutput, res: AdvanceResult, points: FloatArray) -> None:
+    def _after_joints(self, out: GaitOutput, res: AdvanceResult, points: FloatArray) -> Tick:
         """The tick from the joints on, ``points`` (6, 4, 3) being
         ``robot_points(res.theta)`` (body frame; the feet, ``points[:, 3]``, are
         ``robot_fk``'s): contact, odometry, the world step, the log's row, the end."""
         cfg, sc = self.config, self.scenario
+        sensed = (self.tick % cfg.sensor_every) == 0  # the sensors read at this tick's start
+        contacts_before = self._contacts_seen
         feet = points[:, 3]
         # How the body rests on these feet, where it will be at the end of the tick (the
         # last tick's twist carried on: the odometry below needs the rest to make the move).
@@ -569,6 +386,7 @@ class Simulation:
             self.world.step(twist, sub_dt)
         self._feet_prev, self._support_prev = rest.feet_heading, support
         self._twist = twist
+        self._contacts_seen = len(self.world.contacts)
         self.tick += 1
         self.time_s = self.tick * cfg.gait_dt_s
 
@@ -593,7 +411,7 @@ class Simulation:
         cols.clearance[k] = self.world.clearance()
         cols.clipped[k] = out.clipped
         cols.n = k + 1  # the row is complete: an interrupt before here leaves it out
-        if b + 1 == BLOCK_TICKS:
+        if b + 1 == cols.block:
             cols.margins(k + 1)
 
         if math.hypot(sc.goal[0] - x, sc.goal[1] - y) <= sc.goal[2] and not self.reached_goal:
@@ -605,6 +423,21 @@ class Simulation:
             self.done, self.stop_reason = True, "max_steps"
         elif self.stop_after_ticks is not None and self.tick >= self.stop_after_ticks:
             self.done, self.stop_reason = True, "interrupted"
+        tick = Tick(
+            index=self.tick,
+            t_s=self.time_s,
+            pose=tuple(cols.pose[k].tolist()),
+            twist=twist,
+            support=support,
+            sensed=sensed,
+            state=self.brain.state,
+            clearance_m=float(cols.clearance[k]),
+            contacts=len(self.world.contacts) - contacts_before,
+            done=self.done,
+            stop_reason=self.stop_reason if self.done else None,
+        )
+        self.last_tick = tick
+        return tick
 
     def set_duration(self, duration_s: float) -> None:
         """Run for ``duration_s`` (s, at most one day) instead of the scenario's duration."""
@@ -620,7 +453,7 @@ class Simulation:
         self.scenario = dataclasses.replace(self.scenario, duration_s=float(duration_s))
         self.duration_override_s = float(duration_s)
         if self.tick == 0:
-            self._cols = _Columns(self._capacity(), len(self.sensors.names))
+            self._cols = LogColumns(self._capacity(), len(self.sensors.names))
 
     def run(
         self, duration_s: float | None = None, progress: Callable[[float], None] | None = None
@@ -657,8 +490,8 @@ class Simulation:
             "duration_override_s": self.duration_override_s,
             "controller": {"name": self.brain.name, "params": params},
             "config": dataclasses.asdict(self.config),
-            "geometry": _geometry_dict(self.geometry),
-            "gains": _gains_dict(self.gains),
+            "geometry": geometry_dict(self.geometry),
+            "gains": gains_dict(self.gains),
         }
         normal: dict[str, Any] = json.loads(json.dumps(meta))  # as a saved log holds it
         return normal
@@ -709,157 +542,3 @@ class Simulation:
             events=[e if isinstance(e, dict) else dict(e._asdict()) for e in events],
             maps=[m._replace(probability=m.probability.astype(np.float16)) for m in maps],
         )
-
-
-ControllerChoice = Controller | str | None
-"""A run's controller for :func:`run_batch`: an instance (copied for the run), a
-registered name (made with its defaults), or None (the scenario's own)."""
-
-
-def run_batch(
-    scenarios: Sequence[Scenario | str | Path],
-    controller: ControllerChoice | Sequence[ControllerChoice] = None,
-    config: SimConfig | None = None,
-    geometry: HexapodGeometry | None = None,
-    gains: PIDGains | None = None,
-) -> list[SimLog]:
-    """Run several independent simulations stepped together; each log is its run's alone.
-
-    Every tick, each unfinished run does its sensors, controller and gait; then the
-    joints of all of them advance together (:func:`~hexakit.control.advance_together`,
-    one ``(N, 6, 3)`` array) and their joint points and feet come from one
-    :func:`~hexakit.kinematics.body.robot_points` call; then each run does its contact,
-    odometry, world step and log row. A run that ends (goal, duration, step cap) drops
-    out of the next ticks. Every number is computed as :meth:`Simulation.run` computes
-    it, so each log equals the log of that run alone, wall time aside (tested).
-
-    Parameters
-    ----------
-    scenarios : sequence of Scenario, built-in names or file paths
-    controller : Controller, name or None, or a list or tuple of those (one per scenario)
-        None: each scenario's own ``[controller]`` table (the IWA when it names none).
-        A name: that registered controller, with the scenario's ``[controller]``
-        parameters when its table names the same controller and the defaults otherwise
-        (as ``hexakit run --controller NAME`` does). An instance: a copy of it for each
-        run (the instance itself is not stepped).
-    config : SimConfig, optional
-        The rates, step cap and seed of every run (default :class:`SimConfig`).
-    geometry, gains : optional
-        The robot and its PID gains, shared by every run (default the PhantomX and
-        :class:`~hexakit.control.PIDGains`).
-
-    Returns
-    -------
-    list of SimLog
-        In the order of ``scenarios``. Each log's ``wall_time_s`` is the run's share
-        of the batch's time (each tick's time split among the runs still going).
-
-    Raises
-    ------
-    InputError
-        ``scenarios`` is not a list or tuple (one name alone is refused: it would be
-        read letter by letter); ``controller`` is a sequence of another length than
-        ``scenarios``, a name no controller is registered under, or not a controller;
-        ``config`` is not a :class:`SimConfig`.
-    ScenarioError
-        A scenario name or file that does not load.
-
-    Examples
-    --------
-    >>> logs = run_batch(["front-right", "front-left"], config=SimConfig(max_steps=20))
-    >>> [log.stop_reason for log in logs]
-    ['max_steps', 'max_steps']
-    """
-    import copy
-
-    if not isinstance(scenarios, list | tuple):
-        raise InputError(
-            "run_batch: scenarios must be a list or tuple of scenarios, built-in names or "
-            f"file paths, got {type(scenarios).__name__} (one scene: [scene])"
-        )
-    if config is not None and not isinstance(config, SimConfig):
-        raise InputError(f"run_batch: config must be a SimConfig, got {type(config).__name__}")
-    scenes = [sc if isinstance(sc, Scenario) else load(sc) for sc in scenarios]
-    if isinstance(controller, list | tuple):
-        choices: list[ControllerChoice] = list(controller)
-        if len(choices) != len(scenes):
-            raise InputError(
-                f"run_batch: one controller per scenario, got {len(choices)} controllers "
-                f"for {len(scenes)} scenarios"
-            )
-    else:
-        choices = [cast(ControllerChoice, controller)] * len(scenes)
-    cfg = config if config is not None else SimConfig()
-    robot = geometry if geometry is not None else phantomx()
-    pid_gains = gains if gains is not None else PIDGains()
-    sims = []
-    for sc, choice in zip(scenes, choices, strict=True):
-        if choice is None:
-            brain = controller_for(sc)
-        elif isinstance(choice, str):
-            brain = controller_for(sc, choice, source="run_batch")
-        elif all(callable(getattr(choice, m, None)) for m in ("decide", "reset")):
-            brain = copy.deepcopy(choice)
-        else:
-            raise InputError(
-                "run_batch: a controller is a Controller (with decide and reset), a "
-                f"registered name or None, got {type(choice).__name__}"
-            )
-        sims.append(Simulation(sc, brain, cfg, robot, pid_gains))
-    n = cfg.servo_substeps
-    running = [s for s in sims if not s.done]
-    while running:
-        t0 = time.perf_counter()
-        before = [s._before_joints() for s in running]
-        results = advance_together(
-            [s.joints for s in running], [o.joints for o, _ in before], n, [e for _, e in before]
-        )
-        points = robot_points(np.stack([r.theta for r in results]), robot)
-        for i, (s, (out, _), res) in enumerate(zip(running, before, results, strict=True)):
-            s._after_joints(out, res, points[i])
-        share = (time.perf_counter() - t0) / len(running)
-        for s in running:
-            s._wall += share
-        running = [s for s in running if not s.done]
-    return [s.log() for s in sims]
-
-
-def replay(log: SimLog, source: str = "the log") -> Simulation:
-    """A simulation set up exactly as ``log``'s run was (not yet run).
-
-    The scenario is re-read from the text the log carries, the controller is made again
-    from its name and parameters, and the seed, :class:`SimConfig`, geometry, gains and
-    duration override come from :attr:`SimLog.meta`. Running it gives the same log, wall
-    time aside. A run that was interrupted is replayed to the tick it stopped at
-    (:attr:`Simulation.stop_after_ticks`). Anything in the record that does not make a
-    valid run (a log edited by hand) raises :class:`InputError` naming ``source``.
-    """
-    from hexakit.world import parse_scenario
-    from hexakit.world.world import robot_radius
-
-    m = log.meta
-    need = ("controller", "config", "geometry", "gains")
-    missing = [k for k in need if k not in m]
-    if missing:
-        raise InputError(f"{source}: the log does not say how it was made (no {missing[0]!r})")
-    try:
-        geometry = log.geometry
-        origin = str(m.get("scenario_source", source))  # the run's own name for its scene
-        scenario = parse_scenario(log.scenario_text, origin, robot_radius(geometry))
-        ctrl = m["controller"]
-        controller = make_controller(ctrl["name"], ctrl.get("params", {}), source)
-        config = SimConfig(**m["config"])
-        gains = _gains_from_dict(m["gains"])
-        sim = Simulation(scenario, controller, config, geometry, gains)
-        if m.get("duration_override_s") is not None:
-            sim.set_duration(m["duration_override_s"])
-    except HexakitError as exc:
-        raise InputError(f"{source}: the log's record does not make a run: {exc}") from None
-    except (TypeError, KeyError, ValueError, AttributeError, IndexError) as exc:
-        raise InputError(
-            f"{source}: the log's record of how it was made is malformed "
-            f"({type(exc).__name__}: {exc})"
-        ) from None
-    if log.stop_reason == "interrupted":
-        sim.stop_after_ticks = len(log.t)
-    return sim

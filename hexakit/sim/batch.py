@@ -1,0 +1,141 @@
+"""Many runs stepped together: :func:`run_batch`.
+
+Each run keeps its own world, gait and controller; every tick the joints of all the
+runs still going advance in one ``(N, 6, 3)`` bank and their joint points come from one
+forward-kinematics call. A run that ends drops out. Each log equals the log of its run
+alone (:class:`~hexakit.sim.loop.Simulation`), wall time aside.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import cast
+
+import numpy as np
+
+from hexakit.control import PIDGains, advance_together
+from hexakit.errors import InputError
+from hexakit.geometry import HexapodGeometry, phantomx
+from hexakit.iwa import Controller
+from hexakit.kinematics.body import robot_points
+from hexakit.sim.assembly import controller_for, load
+from hexakit.sim.config import SimConfig
+from hexakit.sim.loop import Simulation
+from hexakit.simlog import SimLog
+from hexakit.world import Scenario
+
+__all__ = ["ControllerChoice", "run_batch"]
+
+
+ControllerChoice = Controller | str | None
+"""A run's controller for :func:`run_batch`: an instance (copied for the run), a
+registered name (made with its defaults), or None (the scenario's own)."""
+
+
+def run_batch(
+    scenarios: Sequence[Scenario | str | Path],
+    controller: ControllerChoice | Sequence[ControllerChoice] = None,
+    config: SimConfig | None = None,
+    geometry: HexapodGeometry | None = None,
+    gains: PIDGains | None = None,
+) -> list[SimLog]:
+    """Run several independent simulations stepped together; each log is its run's alone.
+
+    Every tick, each unfinished run does its sensors, controller and gait; then the
+    joints of all of them advance together (:func:`~hexakit.control.advance_together`,
+    one ``(N, 6, 3)`` array) and their joint points and feet come from one
+    :func:`~hexakit.kinematics.body.robot_points` call; then each run does its contact,
+    odometry, world step and log row. A run that ends (goal, duration, step cap) drops
+    out of the next ticks. Every number is computed as :meth:`Simulation.run` computes
+    it, so each log equals the log of that run alone, wall time aside (tested).
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario, built-in names or file paths
+    controller : Controller, name or None, or a list or tuple of those (one per scenario)
+        None: each scenario's own ``[controller]`` table (the IWA when it names none).
+        A name: that registered controller, with the scenario's ``[controller]``
+        parameters when its table names the same controller and the defaults otherwise
+        (as ``hexakit run --controller NAME`` does). An instance: a copy of it for each
+        run (the instance itself is not stepped).
+    config : SimConfig, optional
+        The rates, step cap and seed of every run (default :class:`SimConfig`).
+    geometry, gains : optional
+        The robot and its PID gains, shared by every run (default the PhantomX and
+        :class:`~hexakit.control.PIDGains`).
+
+    Returns
+    -------
+    list of SimLog
+        In the order of ``scenarios``. Each log's ``wall_time_s`` is the run's share
+        of the batch's time (each tick's time split among the runs still going).
+
+    Raises
+    ------
+    InputError
+        ``scenarios`` is not a list or tuple (one name alone is refused: it would be
+        read letter by letter); ``controller`` is a sequence of another length than
+        ``scenarios``, a name no controller is registered under, or not a controller;
+        ``config`` is not a :class:`SimConfig`.
+    ScenarioError
+        A scenario name or file that does not load.
+
+    Examples
+    --------
+    >>> logs = run_batch(["front-right", "front-left"], config=SimConfig(max_steps=20))
+    >>> [log.stop_reason for log in logs]
+    ['max_steps', 'max_steps']
+    """
+    if not isinstance(scenarios, list | tuple):
+        raise InputError(
+            "run_batch: scenarios must be a list or tuple of scenarios, built-in names or "
+            f"file paths, got {type(scenarios).__name__} (one scene: [scene])"
+        )
+    if config is not None and not isinstance(config, SimConfig):
+        raise InputError(f"run_batch: config must be a SimConfig, got {type(config).__name__}")
+    scenes = [sc if isinstance(sc, Scenario) else load(sc) for sc in scenarios]
+    if isinstance(controller, list | tuple):
+        choices: list[ControllerChoice] = list(controller)
+        if len(choices) != len(scenes):
+            raise InputError(
+                f"run_batch: one controller per scenario, got {len(choices)} controllers "
+                f"for {len(scenes)} scenarios"
+            )
+    else:
+        choices = [cast(ControllerChoice, controller)] * len(scenes)
+    cfg = config if config is not None else SimConfig()
+    robot = geometry if geometry is not None else phantomx()
+    pid_gains = gains if gains is not None else PIDGains()
+    sims = []
+    for sc, choice in zip(scenes, choices, strict=True):
+        if choice is None:
+            brain = controller_for(sc)
+        elif isinstance(choice, str):
+            brain = controller_for(sc, choice, source="run_batch")
+        elif all(callable(getattr(choice, m, None)) for m in ("decide", "reset")):
+            brain = copy.deepcopy(choice)
+        else:
+            raise InputError(
+                "run_batch: a controller is a Controller (with decide and reset), a "
+                f"registered name or None, got {type(choice).__name__}"
+            )
+        sims.append(Simulation(sc, brain, cfg, robot, pid_gains))
+    n = cfg.servo_substeps
+    running = [s for s in sims if not s.done]
+    while running:
+        t0 = time.perf_counter()
+        before = [s._before_joints() for s in running]
+        results = advance_together(
+            [s.joints for s in running], [o.joints for o, _ in before], n, [e for _, e in before]
+        )
+        points = robot_points(np.stack([r.theta for r in results]), robot)
+        for i, (s, (out, _), res) in enumerate(zip(running, before, results, strict=True)):
+            s._after_joints(out, res, points[i])
+        share = (time.perf_counter() - t0) / len(running)
+        for s in running:
+            s._wall += share
+        running = [s for s in running if not s.done]
+    return [s.log() for s in sims]
