@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -173,7 +174,19 @@ class MotionCommand:
         )
 
 
-def twist_displacement(vx: float, vy: float, wz: float, dt: float) -> tuple[float, float, float]:
+@overload
+def twist_displacement(
+    vx: float, vy: float, wz: float, dt: float
+) -> tuple[float, float, float]: ...
+@overload
+def twist_displacement(
+    vx: FloatArray, vy: FloatArray | float, wz: FloatArray | float, dt: FloatArray | float
+) -> FloatArray: ...
+@overload
+def twist_displacement(vx: float, vy: float, wz: float, dt: FloatArray) -> FloatArray: ...
+def twist_displacement(
+    vx: FloatArray | float, vy: FloatArray | float, wz: FloatArray | float, dt: FloatArray | float
+) -> FloatArray | tuple[float, float, float]:
     """Where a body moving at a constant planar twist ends up after ``dt`` seconds.
 
     The exact SE(2) exponential: the body turns by θ = wz·dt about the instantaneous
@@ -184,6 +197,9 @@ def twist_displacement(vx: float, vy: float, wz: float, dt: float) -> tuple[floa
     (d = v·dt when wz = 0). ``d`` is in the body frame at the start. 1 − cos θ is computed
     as 2·sin²(θ/2): for a slow turn (θ ~ 1e-8) the direct form loses every digit.
 
+    Plain floats give a tuple; arrays (any of the four, broadcasting: N robots, or their
+    legs' times) give ``(..., 3)``, with the same operations element by element.
+
     Returns
     -------
     (dx, dy, theta) : metres, metres, radians
@@ -193,16 +209,35 @@ def twist_displacement(vx: float, vy: float, wz: float, dt: float) -> tuple[floa
     >>> dx, dy, th = twist_displacement(0.1, 0.0, math.pi / 2, 1.0)   # quarter circle
     >>> round(dx, 6), round(dy, 6), round(th, 6)
     (0.063662, 0.063662, 1.570796)
+    >>> twist_displacement(np.array([0.1, 0.1]), 0.0, np.array([0.0, math.pi / 2]), 1.0).round(6)
+    array([[0.1     , 0.      , 0.      ],
+           [0.063662, 0.063662, 1.570796]])
     """
-    theta = wz * dt
-    if abs(theta) < 1e-12:
-        # Series to second order: exact to rounding here (the next term is ~θ³/6), and
-        # safe from tiny (even denormal) turn rates, where sin θ / wz loses its digits.
-        half = 0.5 * wz * dt * dt
-        return (vx * dt - half * vy, vy * dt + half * vx, theta)
-    s = math.sin(theta)
-    one_minus_c = 2.0 * math.sin(0.5 * theta) ** 2  # = 1 − cos θ, without cancellation
-    return ((s * vx - one_minus_c * vy) / wz, (one_minus_c * vx + s * vy) / wz, theta)
+    if all(isinstance(v, float | int) for v in (vx, vy, wz, dt)):
+        vx, vy, wz, dt = float(vx), float(vy), float(wz), float(dt)
+        theta = wz * dt
+        if abs(theta) < 1e-12:
+            # Series to second order: exact to rounding here (the next term is ~θ³/6), and
+            # safe from tiny (even denormal) turn rates, where sin θ / wz loses its digits.
+            half = 0.5 * wz * dt * dt
+            return (vx * dt - half * vy, vy * dt + half * vx, theta)
+        s = math.sin(theta)
+        one_minus_c = 2.0 * math.sin(0.5 * theta) ** 2  # = 1 − cos θ, without cancellation
+        return ((s * vx - one_minus_c * vy) / wz, (one_minus_c * vx + s * vy) / wz, theta)
+    a_vx, a_vy, a_wz, a_dt = np.broadcast_arrays(
+        *(np.asarray(v, dtype=np.float64) for v in (vx, vy, wz, dt))
+    )
+    theta_a = a_wz * a_dt
+    small = np.abs(theta_a) < 1e-12  # the series, as above
+    half_a = 0.5 * a_wz * a_dt * a_dt
+    w = np.where(small, 1.0, a_wz)
+    s_a = np.sin(theta_a)
+    omc = 2.0 * np.sin(0.5 * theta_a) ** 2
+    out = np.empty((*theta_a.shape, 3))
+    out[..., 0] = np.where(small, a_vx * a_dt - half_a * a_vy, (s_a * a_vx - omc * a_vy) / w)
+    out[..., 1] = np.where(small, a_vy * a_dt + half_a * a_vx, (omc * a_vx + s_a * a_vy) / w)
+    out[..., 2] = theta_a
+    return out
 
 
 def ground_motion(points: FloatArray, vx: float, vy: float, wz: float, dt: float) -> FloatArray:

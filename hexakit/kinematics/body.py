@@ -110,6 +110,31 @@ def _rotation_rpy_scalar(r: float, p: float, y: float) -> FloatArray:
     return R.reshape(3, 3)
 
 
+def rotate_points(R: FloatArray, points: FloatArray) -> FloatArray:
+    """``R · p`` for every point: rotations ``(..., 3, 3)``, points ``(..., k, 3)``.
+
+    Written out element by element (``x' = R00·x + R01·y + R02·z``, …), so a robot's
+    points get the same bits whether it is stepped alone or among many (a matrix
+    product may take another summation order for another batch shape)."""
+    Rb = R[..., None, :, :]
+    x, y, z = points[..., 0], points[..., 1], points[..., 2]
+    out = np.empty(np.broadcast_shapes(Rb.shape[:-1], points.shape))
+    for i in range(3):
+        out[..., i] = Rb[..., i, 0] * x + Rb[..., i, 1] * y + Rb[..., i, 2] * z
+    return out
+
+
+def unrotate_points(R: FloatArray, points: FloatArray) -> FloatArray:
+    """``Rᵀ · p`` for every point (the inverse of :func:`rotate_points`), element by
+    element as it is."""
+    Rb = R[..., None, :, :]
+    x, y, z = points[..., 0], points[..., 1], points[..., 2]
+    out = np.empty(np.broadcast_shapes(Rb.shape[:-1], points.shape))
+    for i in range(3):
+        out[..., i] = Rb[..., 0, i] * x + Rb[..., 1, i] * y + Rb[..., 2, i] * z
+    return out
+
+
 def pose_matrix(pose: ArrayLike) -> FloatArray:
     """``T_world_body`` from a body pose ``(..., 6)`` = (x, y, z [m], roll, pitch, yaw [rad]).
 

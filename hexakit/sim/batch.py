@@ -15,19 +15,24 @@ from pathlib import Path
 from typing import cast
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hexakit.control import PIDGains, advance_together
 from hexakit.errors import InputError
+from hexakit.gait import GaitConfig, GaitGenerator, GaitOutput
+from hexakit.gait.footholds import BatchQuery
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller
 from hexakit.kinematics.body import robot_points
 from hexakit.sim.assembly import controller_for, load
 from hexakit.sim.config import SimConfig
-from hexakit.sim.loop import Simulation
+from hexakit.sim.loop import Simulation, gravity_load
 from hexakit.simlog import SimLog
 from hexakit.world import Scenario
 
 __all__ = ["ControllerChoice", "run_batch"]
+
+FloatArray = NDArray[np.float64]
 
 
 ControllerChoice = Controller | str | None
@@ -124,18 +129,76 @@ def run_batch(
             )
         sims.append(Simulation(sc, brain, cfg, robot, pid_gains))
     n = cfg.servo_substeps
-    running = [s for s in sims if not s.done]
-    while running:
+    groups: dict[GaitConfig, _Group] = {}  # the runs of one gait config step as one gait
+    for s in sims:
+        if not s.done:
+            groups.setdefault(s.gait.config, _Group()).sims.append(s)
+    for group in groups.values():
+        group.gait = GaitGenerator.stacked([s.gait for s in group.sims])
+    while groups:
         t0 = time.perf_counter()
-        before = [s._before_joints() for s in running]
+        running = [s for g in groups.values() for s in g.sims]
+        for s in running:
+            s._sense()
+        targets, clipped = [], []
+        for g in groups.values():
+            out = g.step(cfg.gait_dt_s)
+            targets.append(out.joints)
+            clipped.extend(out.clipped.tolist())
+        q = np.concatenate(targets)
+        support = np.stack([s._support_prev for s in running])
+        weight = gravity_load(q, support, robot, cfg)
         results = advance_together(
-            [s.joints for s in running], [o.joints for o, _ in before], n, [e for _, e in before]
+            [s.joints for s in running],
+            list(q),
+            n,
+            [weight] * len(running) if isinstance(weight, float) else list(weight),
         )
         points = robot_points(np.stack([r.theta for r in results]), robot)
-        for i, (s, (out, _), res) in enumerate(zip(running, before, results, strict=True)):
-            s._after_joints(out, res, points[i])
+        for i, (s, res) in enumerate(zip(running, results, strict=True)):
+            s._after_joints(q[i], clipped[i], res, points[i])
         share = (time.perf_counter() - t0) / len(running)
         for s in running:
             s._wall += share
-        running = [s for s in running if not s.done]
+        for key in list(groups):
+            if not groups[key].drop_finished():
+                del groups[key]
     return [s.log() for s in sims]
+
+
+class _Group:
+    """The runs of a batch that share one gait config, their gaits stepped as one."""
+
+    def __init__(self) -> None:
+        self.sims: list[Simulation] = []
+        self.gait: GaitGenerator
+
+    def step(self, dt: float) -> GaitOutput:
+        """One gait tick of every run of the group, under its own command."""
+        sims = self.sims
+        return self.gait.step(
+            dt,
+            [s.command for s in sims],
+            self._ask(sims, "_walk_ground"),
+            self._ask(sims, "_walk_footholds"),
+        )
+
+    @staticmethod
+    def _ask(sims: list[Simulation], method: str) -> BatchQuery:
+        """A question about several runs' walking-frame points, put to each run's own
+        world (``Simulation._walk_ground`` or ``_walk_footholds``) robot by robot."""
+
+        def query(rows: NDArray[np.intp], xy: FloatArray) -> NDArray[np.generic]:
+            answers = [getattr(sims[r], method)(p) for r, p in zip(rows.tolist(), xy, strict=True)]
+            return np.stack(answers)
+
+        return query
+
+    def drop_finished(self) -> bool:
+        """Drop the runs that are over; False when none is left."""
+        keep = [i for i, s in enumerate(self.sims) if not s.done]
+        if len(keep) < len(self.sims):
+            self.sims = [self.sims[i] for i in keep]
+            if keep:
+                self.gait.keep(keep)
+        return bool(keep)

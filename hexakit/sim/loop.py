@@ -27,10 +27,10 @@ which (``stop_reason``) and how it was made (:meth:`Simulation.meta`), so that
 happened in the tick (:class:`Tick`).
 
 :func:`~hexakit.sim.run_batch` steps many runs together, tick by tick: each run's
-sensors, controller and gait (:meth:`Simulation._before_joints`), then every robot's
-joints in one bank and their joint points in one call, then each run's contact,
-odometry, world and log row (:meth:`Simulation._after_joints`); each log is the log of
-its run alone.
+sensors and controller (:meth:`Simulation._sense`), then the gait of all of them in one
+batched :class:`~hexakit.gait.GaitGenerator`, their joints in one bank and their joint
+points in one call, then each run's contact, odometry, world and log row
+(:meth:`Simulation._after_joints`); each log is the log of its run alone.
 """
 
 from __future__ import annotations
@@ -52,7 +52,6 @@ from hexakit.errors import HexakitError, InputError
 from hexakit.gait import (
     GaitConfig,
     GaitGenerator,
-    GaitOutput,
     MotionCommand,
     gait_by_name,
     twist_displacement,
@@ -79,13 +78,31 @@ from hexakit.world import FlatGround, ProximitySensors, Scenario, World
 from hexakit.world.scenario import MAX_DURATION_S
 from hexakit.world.sensors import HEIGHT_BEAMS
 
-__all__ = ["Simulation", "Tick", "gains_dict", "gains_from_dict", "geometry_dict"]
+__all__ = [
+    "Simulation",
+    "Tick",
+    "gains_dict",
+    "gains_from_dict",
+    "geometry_dict",
+    "gravity_load",
+]
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 
 _FEW_POINTS = 8
 """Up to this many points, a planar transform in plain floats beats numpy's."""
+
+
+def gravity_load(
+    joints: FloatArray, support: BoolArray, geometry: HexapodGeometry, config: SimConfig
+) -> FloatArray | float:
+    """The body's weight on the joints of the feet supporting it (as they were at the last
+    tick), N·m, ``(..., 6, 3)`` for joints ``(..., 6, 3)`` and support ``(..., 6)``
+    (:func:`~hexakit.control.stance_load_torque`); 0 without :attr:`SimConfig.gravity_load`."""
+    if not config.gravity_load:
+        return 0.0
+    return stance_load_torque(joints, support, geometry, geometry.body_mass_kg)
 
 
 @dataclass(frozen=True)
@@ -319,15 +336,19 @@ class Simulation:
                 raise HexakitError("the simulation is over before its first tick")
             return self.last_tick
         t0 = time.perf_counter()
-        out, load = self._before_joints()
-        res = self.joints.advance(out.joints, self.config.servo_substeps, load)
-        tick = self._after_joints(out, res, robot_points(res.theta, self.geometry))
+        cfg = self.config
+        self._sense()
+        out = self.gait.step(cfg.gait_dt_s, self.command, self._walk_ground, self._walk_footholds)
+        load = gravity_load(out.joints, self._support_prev, self.geometry, cfg)
+        res = self.joints.advance(out.joints, cfg.servo_substeps, load)
+        points = robot_points(res.theta, self.geometry)
+        tick = self._after_joints(out.joints, out.clipped, res, points)
         self._wall += time.perf_counter() - t0
         return tick
 
-    def _before_joints(self) -> tuple[GaitOutput, FloatArray | float]:
-        """The tick up to the joints: sensors and controller (at their period), the gait's
-        targets, and the gravity load on the joints of the feet supporting the body."""
+    def _sense(self) -> None:
+        """At the sensor period: the sensors read and the controller decides (its map
+        kept in the log now and then)."""
         cfg = self.config
         if self.tick % cfg.sensor_every == 0:
             self.readings = self.sensors.distances(self.world, *self._beam_pose)
@@ -336,18 +357,12 @@ class Simulation:
             if snapshot is not None and self.time_s >= self._next_map_s - 1e-9:
                 self.maps.append(snapshot(self.time_s))
                 self._next_map_s = self.time_s + cfg.map_snapshot_s
-        out = self.gait.step(cfg.gait_dt_s, self.command, self._walk_ground, self._walk_footholds)
-        load = (  # the body's weight on the feet supporting it (as they were at the last tick)
-            stance_load_torque(
-                out.joints, self._support_prev, self.geometry, self.geometry.body_mass_kg
-            )
-            if cfg.gravity_load
-            else 0.0
-        )
-        return out, load
 
-    def _after_joints(self, out: GaitOutput, res: AdvanceResult, points: FloatArray) -> Tick:
-        """The tick from the joints on, ``points`` (6, 4, 3) being
+    def _after_joints(
+        self, targets: FloatArray, clipped: bool, res: AdvanceResult, points: FloatArray
+    ) -> Tick:
+        """The tick from the joints on: ``targets`` (6, 3) the gait's joint targets (rad)
+        and ``clipped`` its flag, ``res`` the joints as they moved, ``points`` (6, 4, 3)
         ``robot_points(res.theta)`` (body frame; the feet, ``points[:, 3]``, are
         ``robot_fk``'s): contact, odometry, the world step, the log's row, the end."""
         cfg, sc = self.config, self.scenario
@@ -398,7 +413,7 @@ class Simulation:
         cols.twist[k] = twist
         c = self.command
         cols.command[k] = (c.vx, c.vy, c.wz, c.height, c.roll, c.pitch, c.yaw)
-        cols.joint_target[k] = out.joints
+        cols.joint_target[k] = targets
         cols.joint_angle[k] = res.theta
         cols.joint_velocity[k] = res.omega
         cols.feet_body[k] = feet
@@ -409,7 +424,7 @@ class Simulation:
         cols.readings[k] = self.readings
         cols.state[k] = cols.state_code(self.brain.state)
         cols.clearance[k] = self.world.clearance()
-        cols.clipped[k] = out.clipped
+        cols.clipped[k] = clipped
         cols.n = k + 1  # the row is complete: an interrupt before here leaves it out
         if b + 1 == cols.block:
             cols.margins(k + 1)

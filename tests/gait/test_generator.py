@@ -237,7 +237,9 @@ def test_the_stroke_checks_kept_answers_are_the_fresh_ones() -> None:
     ]
     for twist, pose, h in questions * 2:
         fresh = GaitGenerator(ROBOT)
-        assert used._stroke_ok(twist, pose, h) == fresh._stroke_ok(twist, pose, h)
+        assert used.feasibility.stroke_ok(twist, pose, h) == fresh.feasibility.stroke_ok(
+            twist, pose, h
+        )
 
 
 @given(st.floats(0.0, 1.0), st.floats(0.0, 0.1))

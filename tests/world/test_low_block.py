@@ -85,8 +85,8 @@ def test_a_tripod_waits_for_a_foot_still_in_the_air() -> None:
         gait.step(dt, cmd)
     leg = int(np.flatnonzero(t2)[0])
     # That leg's foot is held 3 cm above its landing height (as a foot held out of reach).
-    gait._feet[leg][2] += 0.03
-    landing = gait._plans[leg].z1  # its planned landing height, walking frame
+    gait._feet[0, leg, 2] += 0.03  # (robot 0 of the one-robot gait's arrays)
+    landing = gait._swings.z1[0, leg]  # its planned landing height, walking frame
     waited = 0
     for _ in range(100):
         out = gait.step(dt, cmd)
