@@ -74,7 +74,7 @@ def loop_figures(repeat: int) -> dict[str, float]:
     and per robot for N robots in one call. Only the API that today's main has too."""
     from hexakit.gait import GaitGenerator, MotionCommand
     from hexakit.kinematics.body import robot_fk, robot_ik_reach, robot_points
-    from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest
+    from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, rest_on_ground_unchecked
     from hexakit.kinematics.odometry import fit_rigid_2d
     from hexakit.kinematics.support import stability_margin
 
@@ -124,8 +124,10 @@ def loop_figures(repeat: int) -> dict[str, float]:
         1000,
     )
     per_call(
-        "contact _rest (6, 3), flat",
-        lambda: _rest(feet, pose, ground, roll, pitch, com, CONTACT_TOLERANCE_M, False),
+        "contact rest_on_ground_unchecked (6, 3), flat",
+        lambda: rest_on_ground_unchecked(
+            feet, pose, ground, roll, pitch, com, CONTACT_TOLERANCE_M, False
+        ),
         500,
     )
     per_call("stability_margin (6, 3)", lambda: stability_margin(feet, stance, [0.0, 0.0]), 1000)
@@ -146,8 +148,8 @@ def loop_figures(repeat: int) -> dict[str, float]:
         rn, tn = np.full(n, 0.001), np.full(n, -0.002)
         per_call(f"N = {n:3d}: robot_fk per robot", lambda qn=qn: robot_fk(qn, robot), 200, n)
         per_call(
-            f"N = {n:3d}: contact _rest per robot",
-            lambda fn=fn, pn=pn, rn=rn, tn=tn: _rest(
+            f"N = {n:3d}: contact rest_on_ground_unchecked per robot",
+            lambda fn=fn, pn=pn, rn=rn, tn=tn: rest_on_ground_unchecked(
                 fn, pn, ground, rn, tn, com, CONTACT_TOLERANCE_M, False
             ),
             max(20, 400 // n),

@@ -88,7 +88,7 @@ def main() -> None:
         parser.error(f"not built-in scenes: {unknown}; allowed: {list(BUILTIN_SCENARIOS)}")
     cases = {
         "IK angles +1 ulp": (leg, "_ik_angles", _ik_one_ulp_up),
-        "contact height +1 ulp": (sim, "_rest", _height_one_ulp_up),
+        "contact height +1 ulp": (sim, "rest_on_ground_unchecked", _height_one_ulp_up),
     }
     print(f"{'scene':14s} {'ticks':>6s}  {'perturbation':22s} {'steps':9s} max|Δpose|  max|Δq|")
     worst = 0.0

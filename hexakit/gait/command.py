@@ -224,18 +224,27 @@ def twist_displacement(
         s = math.sin(theta)
         one_minus_c = 2.0 * math.sin(0.5 * theta) ** 2  # = 1 − cos θ, without cancellation
         return ((s * vx - one_minus_c * vy) / wz, (one_minus_c * vx + s * vy) / wz, theta)
-    a_vx, a_vy, a_wz, a_dt = np.broadcast_arrays(
-        *(np.asarray(v, dtype=np.float64) for v in (vx, vy, wz, dt))
-    )
+    a_vx, a_vy, a_wz, a_dt = (np.asarray(v, dtype=np.float64) for v in (vx, vy, wz, dt))
     theta_a = a_wz * a_dt
-    small = np.abs(theta_a) < 1e-12  # the series, as above
-    half_a = 0.5 * a_wz * a_dt * a_dt
-    w = np.where(small, 1.0, a_wz)
-    s_a = np.sin(theta_a)
-    omc = 2.0 * np.sin(0.5 * theta_a) ** 2
     out = np.empty((*theta_a.shape, 3))
-    out[..., 0] = np.where(small, a_vx * a_dt - half_a * a_vy, (s_a * a_vx - omc * a_vy) / w)
-    out[..., 1] = np.where(small, a_vy * a_dt + half_a * a_vx, (omc * a_vx + s_a * a_vy) / w)
+    small = np.abs(theta_a) < 1e-12  # the series, as above, where the turn is that small
+    if small.any():
+        half_a = 0.5 * a_wz * a_dt * a_dt
+        out[..., 0] = a_vx * a_dt - half_a * a_vy
+        out[..., 1] = a_vy * a_dt + half_a * a_vx
+    if not small.all():
+        turning = ~small
+        w = np.where(small, 1.0, a_wz)
+        s_a = np.sin(theta_a)
+        omc = 2.0 * np.sin(0.5 * theta_a) ** 2
+        dx = (s_a * a_vx - omc * a_vy) / w
+        dy = (omc * a_vx + s_a * a_vy) / w
+        if small.any():
+            out[turning, 0] = np.broadcast_to(dx, turning.shape)[turning]
+            out[turning, 1] = np.broadcast_to(dy, turning.shape)[turning]
+        else:
+            out[..., 0] = dx
+            out[..., 1] = dy
     out[..., 2] = theta_a
     return out
 

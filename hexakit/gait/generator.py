@@ -210,6 +210,10 @@ def _rest_target(step_height_m: float) -> Target:
     )
 
 
+# A note on speed: a guard ``if np.count_nonzero(mask):`` reads as ``if mask.any():`` and
+# costs a quarter of it on six legs; the tick is mostly such small operations.
+
+
 class GaitGenerator:
     """A stateful gait: the phase clock and where every foot is, for one robot or N.
 
@@ -255,6 +259,9 @@ class GaitGenerator:
         self._ground_z = self.feasibility.ground_z
         # The joints a leg is given when its target is out of its (narrowed) reach.
         self._neutral_q = robot_ik_reach(self._neutral, geometry)[0]
+        self._offsets = np.array(self.config.table.offsets)  # each leg's phase offset
+        self._rates_dt = math.nan
+        self._rates_of_dt = (np.zeros(3), np.zeros(4))
         self.reset()
 
     # ----------------------------------------------------------------- state
@@ -477,11 +484,11 @@ class GaitGenerator:
                 self._set_target(r, self.feasibility.target(cm, last))
 
         # Slew the applied twist toward the (feasible) target.
-        lin, ang = c.max_linear_accel_mps2 * dt, c.max_angular_accel_radps2 * dt
-        twist = toward(self._twist, self._target_twist, np.array([lin, lin, ang]))
+        twist_rates, pose_rates = self._rates(dt)
+        twist = toward(self._twist, self._target_twist, twist_rates)
         self._twist = twist
         retarget = (twist != self._touchdown_twist).any(axis=-1)
-        if retarget.any():
+        if np.count_nonzero(retarget):
             # The touch-down points: the neutral feet where the stance flow was half a
             # stance earlier.
             t = twist[retarget]
@@ -492,14 +499,14 @@ class GaitGenerator:
         # The phase clock: leg i's own phase ψᵢ = (φ − offsetᵢ) mod 1; swing for ψ ≥ duty.
         self._phase = (self._phase + dt / c.cycle_time_s) % 1.0
         duty = c.table.duty
-        psi = (self._phase[:, None] - np.array(c.table.offsets)) % 1.0
+        psi = (self._phase[:, None] - self._offsets) % 1.0
         in_swing = psi >= duty
         u_all = np.where(in_swing, (psi - duty) / (1.0 - duty), 0.0)  # swing progress u
 
         # Lift-off: plan the swing (landing height, apex, foothold) of the legs starting one.
         lifting = in_swing & ~self._swing_phase
         starting = lifting.any(axis=-1)
-        if starting.any():
+        if np.count_nonzero(starting):
             # The feet left on the ground would not hold the body (a foot of the landing
             # set still in the air): these legs wait on the ground, and try again next tick.
             wait = starting & ~self._holds_without(lifting, in_swing)
@@ -509,11 +516,11 @@ class GaitGenerator:
             lifting &= ~waiting
         t_left = (1.0 - u_all) * c.swing_time_s
         lifts = lifting.any(axis=-1)
-        if lifts.any():
+        if np.count_nonzero(lifts):
             self._plan_swings(lifting, G, F, t_left)
         if F is not None:  # a changed target: the steps under way checked again
             swinging = in_swing & ~self._stance & (retarget & ~lifts)[:, None]
-            if swinging.any():
+            if np.count_nonzero(swinging):
                 self._shorten_steps(swinging, F, t_left)
 
         # A point of the ground moves in the walking frame opposite the body: it is at
@@ -535,13 +542,14 @@ class GaitGenerator:
         new = feet.copy()
         carried = stance | hollow  # fixed on the ground horizontally: moved with it
         new[..., :2] = np.where(carried[..., None], ground_xy, feet[..., :2])
-        new[..., 2] = np.where(hollow, feet[..., 2] - c.touchdown_speed_mps * dt, feet[..., 2])
+        if np.count_nonzero(hollow):
+            new[..., 2] = np.where(hollow, feet[..., 2] - c.touchdown_speed_mps * dt, feet[..., 2])
         swing_s = np.where(hollow, 1.0, 0.0)
         # Swing: the lift-off point moves as a stance foot does (a shortened step ends
         # between it and the nominal touch-down; k = 0 puts the foot back where it stood).
         sw.lx = np.where(air, ground_xy[..., 0], sw.lx)
         sw.ly = np.where(air, ground_xy[..., 1], sw.ly)
-        s_prev = np.where(lifting, 0.0, self._swing_s)
+        s_prev = np.where(lifting, 0.0, self._swing_s) if np.count_nonzero(lifts) else self._swing_s
         swung, s_new = swing_feet(
             feet, sw, self._touchdown, u_all, s_prev, c.max_swing_speed_mps * dt, dt
         )
@@ -567,15 +575,14 @@ class GaitGenerator:
         # positive margin (else the last safe one is kept).
         prev_pose = self._pose
         goal = pose_goal(self._target_pose, new, under, self._ground_z, c.max_level_rad)
-        rates = np.array([c.max_height_rate_mps * dt] + [c.max_attitude_rate_radps * dt] * 3)
-        pose = toward(prev_pose, goal, rates)
+        pose = toward(prev_pose, goal, pose_rates)
         margin = np.full(n, math.nan)
         changed = (pose != prev_pose).any(axis=-1)
-        if changed.any():
+        if np.count_nonzero(changed):
             com = self.feasibility.com
             m = pose_margin(pose[changed], down[changed], new[changed], com)
             unsafe = m <= 0.0
-            if unsafe.any():
+            if np.count_nonzero(unsafe):
                 rows = np.flatnonzero(changed)[unsafe]
                 pose[rows] = prev_pose[rows]
                 m[unsafe] = pose_margin(pose[rows], down[rows], new[rows], com)
@@ -586,14 +593,14 @@ class GaitGenerator:
         body, joints, ok = self._solve(new, pose)
         clipped = (self._scale < 1.0) | (self._pose_scale < 1.0) | self._step_clipped
         bad = ~ok.all(axis=-1)
-        if bad.any():
+        if np.count_nonzero(bad):
             # A foot on the ground would leave its reach (a shortened step's stance runs
             # past the stroke's end): the body cannot go on, so it stalls for this tick.
             # Holding that foot in the walking frame while the body moved would slide it
             # over the ground; with the body still, every foot on the ground stays where
             # it was (each lift-off point too), and the twist starts again from rest.
             stall = bad & (~ok & carried).any(axis=-1)
-            if stall.any():
+            if np.count_nonzero(stall):
                 back = stall[:, None] & carried
                 new[..., :2] = np.where(back[..., None], feet[..., :2], new[..., :2])
                 s = np.flatnonzero(stall)
@@ -605,7 +612,7 @@ class GaitGenerator:
                 body[s], joints[s], ok[s] = self._solve(new[s], pose[s])
                 clipped |= stall
             still = ~ok.all(axis=-1)
-            if still.any():
+            if np.count_nonzero(still):
                 # A transient would take a foot out of reach: hold it where it was on the
                 # previous tick (which was reachable). Holding never jumps.
                 s = np.flatnonzero(still)
@@ -634,6 +641,19 @@ class GaitGenerator:
             margin_m=float(margin[0]) if self.robots is None else margin,
         )
 
+    def _rates(self, dt: float) -> tuple[FloatArray, FloatArray]:
+        """The slew limits per tick of ``dt`` s: of the twist (vx, vy, wz) and of the pose
+        (height, roll, pitch, yaw); kept for the last ``dt``."""
+        if dt != self._rates_dt:
+            c = self.config
+            lin, ang = c.max_linear_accel_mps2 * dt, c.max_angular_accel_radps2 * dt
+            self._rates_of_dt = (
+                np.array([lin, lin, ang]),
+                np.array([c.max_height_rate_mps * dt] + [c.max_attitude_rate_radps * dt] * 3),
+            )
+            self._rates_dt = dt
+        return self._rates_of_dt
+
     def _set_target(self, r: int, target: Target) -> None:
         """Robot ``r`` walks ``target`` from now on."""
         self._targets[r] = target
@@ -658,7 +678,7 @@ class GaitGenerator:
         landing = ~self._stance & ~in_swing & sw.planned & (z - sw.z1 <= tol)
         down = (on_ground | landing) & ~lifting
         holds: BoolArray = np.asarray(down.sum(axis=-1) >= 3)
-        if holds.any():
+        if np.count_nonzero(holds):
             r = np.flatnonzero(holds)
             margin = pose_margin(self._pose[r], down[r], self._feet[r], self.feasibility.com)
             holds[r] = margin > 0.0
@@ -719,11 +739,15 @@ class GaitGenerator:
     ) -> tuple[FloatArray, FloatArray, BoolArray]:
         """Body-frame feet, their joint angles, and which are reachable with margins
         (``(m, 6, 3)``, ``(m, 6, 3)``, ``(m, 6)`` for ``m`` robots)."""
-        level = np.asarray(
-            ~pose.any(axis=-1)
-        )  # no pose offset: the walking frame is the body frame
-        body = np.where(level[:, None, None], feet_walk, self.feasibility.to_body(feet_walk, pose))
         f = self.feasibility
+        offset = pose.any(axis=-1)  # without a pose offset the walking frame is the body frame
+        if not np.count_nonzero(offset):
+            body = feet_walk.copy()
+        elif np.count_nonzero(offset) == len(offset):
+            body = f.to_body(feet_walk, pose)
+        else:
+            body = feet_walk.copy()
+            body[offset] = f.to_body(feet_walk[offset], pose[offset])
         joints, ok = robot_ik_reach(
             body,
             self.geometry,
@@ -731,7 +755,9 @@ class GaitGenerator:
             check_limits=True,
             limit_margin_rad=self.config.limit_margin_rad,
         )
-        if not ok.all():  # a leg out of its reach (not only past a limit): the neutral joints
+        if (
+            np.count_nonzero(ok) < ok.size
+        ):  # a leg out of its reach (not only past a limit): the neutral joints
             out = ~robot_ik_reach(body, self.geometry, reach_margin_m=f.reach_margin_m)[1]
             joints = np.where(out[..., None], self._neutral_q, joints)
         return body, joints, ok

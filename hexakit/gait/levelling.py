@@ -57,27 +57,29 @@ def pose_goal(
     walking frame over the plane has (roll, pitch), the plane's own are minus those.
     """
     lift = under[:, 0] - ground_z
+    fit = ~(under == under[:, :1]).all(axis=-1)  # not level under the feet
+    goal: FloatArray = offsets.copy()
+    if not np.count_nonzero(fit):  # level ground under every robot's feet: no plane to fit
+        goal[:, 0] += lift
+        goal[:, 1:3] += 0.0
+        return goal
     level_r = np.zeros(len(offsets))
     level_p = np.zeros(len(offsets))
-    fit = ~(under == under[:, :1]).all(axis=-1)  # not level under the feet
-    failed = np.zeros(len(offsets), dtype=bool)
-    if fit.any():
-        footprint = feet[fit].copy()
-        footprint[..., 2] = under[fit]
-        hrp = plane_height_roll_pitch(footprint, _ALL_FEET)
-        h, roll, pitch = hrp[:, 0], hrp[:, 1], hrp[:, 2]
-        lim = max_level_rad
-        level_r[fit] = -np.minimum(np.maximum(roll, -lim), lim)
-        level_p[fit] = -np.minimum(np.maximum(pitch, -lim), lim)
-        centre = -h * np.sqrt(1.0 + np.tan(pitch) ** 2 + np.tan(roll) ** 2)
-        lift[fit] = centre - ground_z  # 0 on flat ground
-        failed[fit] = ~np.isfinite(h)
-    goal = offsets.copy()
+    footprint = feet[fit].copy()
+    footprint[..., 2] = under[fit]
+    hrp = plane_height_roll_pitch(footprint, _ALL_FEET)
+    h, roll, pitch = hrp[:, 0], hrp[:, 1], hrp[:, 2]
+    lim = max_level_rad
+    level_r[fit] = -np.minimum(np.maximum(roll, -lim), lim)
+    level_p[fit] = -np.minimum(np.maximum(pitch, -lim), lim)
+    centre = -h * np.sqrt(1.0 + np.tan(pitch) ** 2 + np.tan(roll) ** 2)
+    lift[fit] = centre - ground_z  # 0 on flat ground
     goal[:, 0] += lift
     goal[:, 1] += level_r
     goal[:, 2] += level_p
+    failed = np.flatnonzero(fit)[~np.isfinite(h)]  # the fit failed: the offsets alone
     goal[failed] = offsets[failed]
-    return np.asarray(goal)
+    return goal
 
 
 def pose_margin(pose: FloatArray, down: BoolArray, feet: FloatArray, com: FloatArray) -> FloatArray:

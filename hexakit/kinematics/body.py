@@ -71,7 +71,11 @@ def rotation_rpy(roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike) -> FloatArra
         # One pose: plain floats are several times faster (math.cos and math.sin are
         # numpy's to the bit).
         return _rotation_rpy_scalar(float(roll), float(pitch), float(yaw))  # type: ignore[arg-type]
-    r, p, y = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (roll, pitch, yaw)))
+    ra, pa, ya = (np.asarray(v, dtype=np.float64) for v in (roll, pitch, yaw))
+    if ra.size == pa.size == ya.size == 1:  # one pose in arrays (one robot of a batch)
+        one = _rotation_rpy_scalar(float(ra.flat[0]), float(pa.flat[0]), float(ya.flat[0]))
+        return one.reshape(*np.broadcast_shapes(ra.shape, pa.shape, ya.shape), 3, 3)
+    r, p, y = np.broadcast_arrays(ra, pa, ya)
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
     R = np.empty((*r.shape, 3, 3))
     R[..., 0, 0] = cy * cp
@@ -669,24 +673,40 @@ def body_band(
     (:meth:`hexakit.world.World.foot_blocked`).
     """
     points = None if leg_points is None else np.asarray(leg_points, dtype=np.float64)
-    return _band(_plate_corners(geometry), z_m, roll, pitch, points)
+    lo, hi = band_of_points(plate_corners(geometry), z_m, roll, pitch, points)
+    return float(lo), float(hi)
 
 
-def _band(
-    plate: FloatArray, z_m: float, roll: float, pitch: float, leg_points: FloatArray | None
-) -> tuple[float, float]:
-    """:func:`body_band` from the plate's corners (:func:`_plate_corners`), unchecked."""
-    corners = plate
+def band_of_points(
+    plate: FloatArray,
+    z_m: ArrayLike,
+    roll: ArrayLike,
+    pitch: ArrayLike,
+    leg_points: FloatArray | None,
+) -> tuple[FloatArray, FloatArray]:
+    """:func:`body_band` from the plate's corners (:func:`plate_corners`), unchecked (the
+    loop's form), for
+    one robot (``z_m``, ``roll``, ``pitch`` numbers, ``leg_points`` (6, 4, 3)) or many
+    (``(N,)`` and ``(N, 6, 4, 3)``): (z_low, z_high), each ``()`` or ``(N,)``, m.
+
+    A body point's world height above the origin is the third row of R(roll, pitch, 0)
+    applied to it, written out element by element (each robot's bits are its own)."""
+    za = np.asarray(z_m, dtype=np.float64)
+    r = rotation_rpy(roll, pitch, 0.0)[..., 2, :]  # (..., 3)
+    corners = np.broadcast_to(plate, (*za.shape, *plate.shape))
     if leg_points is not None:
-        corners = np.concatenate([plate, leg_points[:, :3].reshape(-1, 3)])
-    # The third row of R(roll, pitch, 0): a body point's world height above the origin.
-    z = corners @ rotation_rpy(roll, pitch, 0.0)[2] + z_m
-    return float(z.min()), float(z.max())
+        legs = leg_points[..., :3, :].reshape(*za.shape, -1, 3)
+        corners = np.concatenate([corners, legs], axis=-2)
+    r0, r1, r2 = r[..., 0, None], r[..., 1, None], r[..., 2, None]
+    z = corners[..., 0] * r0 + corners[..., 1] * r1 + corners[..., 2] * r2
+    z += za[..., None]
+    return z.min(axis=-1), z.max(axis=-1)
 
 
 @functools.lru_cache(maxsize=8)
-def _plate_corners(geometry: HexapodGeometry) -> FloatArray:
-    """(2k, 3) m, body frame: the outline's corners at the plate's bottom and top."""
+def plate_corners(geometry: HexapodGeometry) -> FloatArray:
+    """The body plate's corners, ``(2k, 3)`` m, body frame: the outline's k corners at the
+    plate's bottom and at its top (read-only; kept per geometry)."""
     half = 0.5 * geometry.body_thickness_m
     corners = np.array([(x, y, dz) for x, y in geometry.outline for dz in (-half, half)])
     corners.setflags(write=False)

@@ -237,14 +237,6 @@ def _heading_points(
     return f, g[..., :6], g[..., 6], R
 
 
-def _small_turn(A: FloatArray, B: FloatArray) -> bool:
-    """Every tilt still to correct, max(|A|, |B|), below :data:`REST_LINEAR_RAD` (False
-    with NaN); plain floats for one robot."""
-    if A.ndim == 0:
-        return abs(float(A)) < REST_LINEAR_RAD and abs(float(B)) < REST_LINEAR_RAD
-    return bool(max(np.abs(A).max(), np.abs(B).max()) < REST_LINEAR_RAD)
-
-
 def _yaw_cs(pose: FloatArray) -> tuple[FloatArray, FloatArray]:
     """cos and sin of the poses' yaw, (..., 1) each."""
     return np.cos(pose[..., 2])[..., None], np.sin(pose[..., 2])[..., None]
@@ -327,10 +319,10 @@ def rest_on_ground(
             f"rest_on_ground: com_body must be (x, y, z) in metres, got shape {com.shape}"
         )
 
-    return _rest(feet, pa, ground, roll, pitch, com, float(tolerance_m))
+    return rest_on_ground_unchecked(feet, pa, ground, roll, pitch, com, float(tolerance_m))
 
 
-def _rest(
+def rest_on_ground_unchecked(
     feet: FloatArray,
     pa: FloatArray,
     ground: Ground,
@@ -340,24 +332,43 @@ def _rest(
     tolerance_m: float,
     with_margin: bool = True,
 ) -> Rest:
-    """:func:`rest_on_ground` on checked arrays of one shape (the loop calls this).
+    """:func:`rest_on_ground` on arrays already checked, of one shape (the loop calls this).
 
-    Without ``with_margin`` the margin is NaN (the sim computes it for the whole log).
-    One robot (feet (6, 3)) goes to :func:`_rest_one`, the same steps in plain floats."""
+    ``feet`` (6, 3) or (N, 6, 3), metres, body frame; ``pa`` (3,) or (N, 3) the planar
+    poses (x, y [m], yaw [rad], world frame); ``roll``, ``pitch`` () or (N,) the first
+    guess of the attitude (rad); ``com`` (3,) body frame, m; ``ground(x, y)`` the world's
+    ground (m). For N robots each one's fit stops when its own tilt is corrected (a mask
+    per robot), so each gets the answer it gets alone. Without ``with_margin`` the margin
+    is NaN (the loop computes it for the whole log). One robot (feet (6, 3)) goes to
+    :func:`_rest_one`, the same steps in plain floats (the same bits; tested)."""
     if feet.ndim == 2:
         return _rest_one(feet, pa, ground, roll, pitch, com, tolerance_m, with_margin)
     yaw_cs = _yaw_cs(pa)
+    fitting = np.ones(feet.shape[:-2], dtype=bool)  # robots whose tilt is still corrected
     for i in range(REST_ITERATIONS + 1):
-        f, g, below, R = _heading_points(feet, pa, roll, pitch, ground, yaw_cs)
-        d = f.copy()  # (x, y, z − g): the feet's heights above the ground under them
-        d[..., 2] -= g
-        com_xy = (R @ com)[..., :2]
-        A, B, C = _facet(d, com_xy)
+        f_i, g_i, below_i, R_i = _heading_points(feet, pa, roll, pitch, ground, yaw_cs)
+        d_i = f_i.copy()  # (x, y, z − g): the feet's heights above the ground under them
+        d_i[..., 2] -= g_i
+        com_xy_i = (R_i @ com)[..., :2]
+        A_i, B_i, C_i = _facet(d_i, com_xy_i)
         # Turn by ω = (−B, A) about the heading frame's x, y axes; keep only the tilt.
-        Rn = rotation_rpy(-B, A, 0.0) @ R
-        pitch = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
-        roll = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
-        if i == REST_ITERATIONS or _small_turn(A, B):
+        Rn = rotation_rpy(-B_i, A_i, 0.0) @ R_i
+        pitch_i = np.arctan2(-Rn[..., 2, 0], np.hypot(Rn[..., 2, 1], Rn[..., 2, 2]))
+        roll_i = np.arctan2(Rn[..., 2, 1], Rn[..., 2, 2])
+        if i == 0:
+            f, g, below, d, com_xy, A, B, C = f_i, g_i, below_i, d_i, com_xy_i, A_i, B_i, C_i
+            pitch, roll = pitch_i, roll_i
+        else:  # a robot whose fit has stopped keeps its last one (a mask, not a loop)
+            m, m1, m2 = fitting, fitting[..., None], fitting[..., None, None]
+            f, d = np.where(m2, f_i, f), np.where(m2, d_i, d)
+            g, com_xy = np.where(m1, g_i, g), np.where(m1, com_xy_i, com_xy)
+            below, A, B, C = (
+                np.where(m, v, w) for v, w in ((below_i, below), (A_i, A), (B_i, B), (C_i, C))
+            )
+            pitch, roll = np.where(m, pitch_i, pitch), np.where(m, roll_i, roll)
+        # Each robot stops when its own tilt still to correct is small (as it would alone).
+        fitting = fitting & ~((np.abs(A_i) < REST_LINEAR_RAD) & (np.abs(B_i) < REST_LINEAR_RAD))
+        if i == REST_ITERATIONS or not fitting.any():
             break
     # The last turn is small: to first order it lowers each point d by its height above
     # the facet's plane (the error is the turn squared times the leg's reach, < 1e-8 m),
@@ -392,7 +403,8 @@ def _rest_one(
     tolerance_m: float,
     with_margin: bool,
 ) -> Rest:
-    """:func:`_rest` for one robot (feet (6, 3), pose (3,)), the scalars as plain floats:
+    """:func:`rest_on_ground_unchecked` for one robot (feet (6, 3), pose (3,)), the
+    scalars as plain floats:
     the same operations in the same order, so the same answer to the bit, without
     numpy's cost on arrays of six."""
     px, py, yaw = pa.tolist()
@@ -427,7 +439,7 @@ def _rest_one(
         if i == REST_ITERATIONS or (abs(A) < REST_LINEAR_RAD and abs(B) < REST_LINEAR_RAD):
             break
     # The last turn, to first order: each point d lowered by its height above the
-    # facet's plane, and the feet moved by ω × f (see _rest).
+    # facet's plane, and the feet moved by ω × f (see rest_on_ground_unchecked).
     clearance = [zk - (A * xk + B * yk + C) for xk, yk, zk in zip(x, y, z, strict=True)]
     wxt, wyt = -B, A
     feet_heading = np.array(

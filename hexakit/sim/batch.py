@@ -23,7 +23,8 @@ from hexakit.gait import GaitConfig, GaitGenerator, GaitOutput
 from hexakit.gait.footholds import BatchQuery
 from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller
-from hexakit.kinematics.body import robot_points
+from hexakit.kinematics.body import band_of_points, plate_corners, robot_points
+from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, Rest, rest_on_ground_unchecked
 from hexakit.sim.assembly import controller_for, load
 from hexakit.sim.config import SimConfig
 from hexakit.sim.loop import Simulation, gravity_load
@@ -155,8 +156,12 @@ def run_batch(
             [weight] * len(running) if isinstance(weight, float) else list(weight),
         )
         points = robot_points(np.stack([r.theta for r in results]), robot)
+        centres = [s._centre() for s in running]
+        rests = _rest_all(running, points, np.array(centres))
+        lo, hi = band_of_points(plate_corners(robot), rests.z_m, rests.roll, rests.pitch, points)
         for i, (s, res) in enumerate(zip(running, results, strict=True)):
-            s._after_joints(q[i], clipped[i], res, points[i])
+            rest = Rest(*(field[i] for field in rests))
+            s._after_joints(q[i], clipped[i], res, points[i], centres[i], rest, (lo[i], hi[i]))
         share = (time.perf_counter() - t0) / len(running)
         for s in running:
             s._wall += share
@@ -164,6 +169,45 @@ def run_batch(
             if not groups[key].drop_finished():
                 del groups[key]
     return [s.log() for s in sims]
+
+
+def _rest_all(sims: list[Simulation], points: FloatArray, centres: FloatArray) -> Rest:
+    """How every run's body rests on its feet (``points`` (N, 6, 4, 3), body frame) at
+    ``centres`` (N, 3): one :func:`~hexakit.kinematics.contact.rest_on_ground` of all of
+    them, each run's ground its own world's, each robot's fit stopping when its own tilt
+    is corrected (as alone). Runs of another centre of mass are fitted apart."""
+    coms = [tuple(s._com.tolist()) for s in sims]
+    att = np.array([s._attitude for s in sims])
+    groups: dict[tuple[float, ...], list[int]] = {}
+    for i, com in enumerate(coms):
+        groups.setdefault(com, []).append(i)
+    parts: list[tuple[list[int], Rest]] = []
+    for com, rows in groups.items():
+        r = np.array(rows)
+        sub = [sims[i] for i in rows]
+
+        def ground(wx: FloatArray, wy: FloatArray, sub: list[Simulation] = sub) -> FloatArray:
+            return np.stack([s._ground_height(x, y) for s, x, y in zip(sub, wx, wy, strict=True)])
+
+        parts.append(
+            (
+                rows,
+                rest_on_ground_unchecked(
+                    points[r, :, 3],
+                    centres[r],
+                    ground,
+                    att[r, 0],
+                    att[r, 1],
+                    np.array(com),
+                    CONTACT_TOLERANCE_M,
+                    with_margin=False,
+                ),
+            )
+        )
+    if len(parts) == 1:
+        return parts[0][1]
+    order = np.argsort(np.concatenate([np.array(rows) for rows, _ in parts]))
+    return Rest(*(np.concatenate([getattr(p, f) for _, p in parts])[order] for f in Rest._fields))
 
 
 class _Group:

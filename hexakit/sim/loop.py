@@ -60,14 +60,19 @@ from hexakit.geometry import HexapodGeometry, phantomx
 from hexakit.iwa import Controller, Observation
 from hexakit.iwa.interface import SensorInfo
 from hexakit.kinematics.body import (
-    _band,
-    _plate_corners,
+    band_of_points,
     body_band,
+    plate_corners,
     robot_fk,
     robot_points,
     rotation_rpy,
 )
-from hexakit.kinematics.contact import CONTACT_TOLERANCE_M, _rest, rest_on_ground
+from hexakit.kinematics.contact import (
+    CONTACT_TOLERANCE_M,
+    Rest,
+    rest_on_ground,
+    rest_on_ground_unchecked,
+)
 from hexakit.kinematics.odometry import fit_rigid_2d
 from hexakit.mapping.grid import MapSnapshot
 from hexakit.planar import to_world, to_world_xy
@@ -198,7 +203,7 @@ class Simulation:
         sc, cfg = self.scenario, self.config
         self.rng = np.random.default_rng(cfg.seed)
         self.world = World(self.geometry, sc.obstacles, sc.start, sc.arena, terrain=sc.terrain)
-        self._plate = _plate_corners(self.geometry)
+        self._plate = plate_corners(self.geometry)
         self.sensors = ProximitySensors(sc.sensors.mounts(self.geometry), self.rng)
         self._sensor_info = tuple(  # what a controller knows of each sensor (body frame)
             SensorInfo(
@@ -342,7 +347,20 @@ class Simulation:
         load = gravity_load(out.joints, self._support_prev, self.geometry, cfg)
         res = self.joints.advance(out.joints, cfg.servo_substeps, load)
         points = robot_points(res.theta, self.geometry)
-        tick = self._after_joints(out.joints, out.clipped, res, points)
+        centre = self._centre()
+        # How the body rests on these feet (the margin is the log's to compute).
+        rest = rest_on_ground_unchecked(
+            points[:, 3],
+            np.array(centre),
+            self._ground_height,
+            np.array(self._attitude[0]),
+            np.array(self._attitude[1]),
+            self._com,
+            CONTACT_TOLERANCE_M,
+            with_margin=False,
+        )
+        band = band_of_points(self._plate, rest.z_m, rest.roll, rest.pitch, points)
+        tick = self._after_joints(out.joints, out.clipped, res, points, centre, rest, band)
         self._wall += time.perf_counter() - t0
         return tick
 
@@ -358,35 +376,38 @@ class Simulation:
                 self.maps.append(snapshot(self.time_s))
                 self._next_map_s = self.time_s + cfg.map_snapshot_s
 
+    def _centre(self) -> tuple[float, float, float]:
+        """Where the body will be at the end of the tick, (x, y, yaw), m and rad, world
+        frame: the last tick's twist carried on (the contact is found there, and the
+        odometry below needs the contact to make the move)."""
+        pose = self.world.pose
+        mx, my, mth = twist_displacement(*self._twist, self.config.gait_dt_s)
+        return (*to_world_xy(mx, my, pose), pose[2] + mth)
+
     def _after_joints(
-        self, targets: FloatArray, clipped: bool, res: AdvanceResult, points: FloatArray
+        self,
+        targets: FloatArray,
+        clipped: bool,
+        res: AdvanceResult,
+        points: FloatArray,
+        centre: tuple[float, float, float],
+        rest: Rest,
+        band: tuple[FloatArray, FloatArray],
     ) -> Tick:
-        """The tick from the joints on: ``targets`` (6, 3) the gait's joint targets (rad)
+        """The tick from the contact on: ``targets`` (6, 3) the gait's joint targets (rad)
         and ``clipped`` its flag, ``res`` the joints as they moved, ``points`` (6, 4, 3)
         ``robot_points(res.theta)`` (body frame; the feet, ``points[:, 3]``, are
-        ``robot_fk``'s): contact, odometry, the world step, the log's row, the end."""
+        ``robot_fk``'s), and how the body rests on those feet at ``centre``
+        (:meth:`_centre`): ``rest`` (:func:`~hexakit.kinematics.contact.rest_on_ground`)
+        and its height ``band`` (:func:`~hexakit.kinematics.body.body_band`). Then the
+        odometry, the world step, the log's row, the end."""
         cfg, sc = self.config, self.scenario
         sensed = (self.tick % cfg.sensor_every) == 0  # the sensors read at this tick's start
         contacts_before = self._contacts_seen
         feet = points[:, 3]
-        # How the body rests on these feet, where it will be at the end of the tick (the
-        # last tick's twist carried on: the odometry below needs the rest to make the move).
-        pose = self.world.pose
-        mx, my, mth = twist_displacement(*self._twist, cfg.gait_dt_s)
-        centre = (*to_world_xy(mx, my, pose), pose[2] + mth)
-        rest = _rest(  # rest_on_ground on checked arrays; the margin is the log's to compute
-            feet,
-            np.array(centre),
-            self._ground_height,
-            np.array(self._attitude[0]),
-            np.array(self._attitude[1]),
-            self._com,
-            CONTACT_TOLERANCE_M,
-            with_margin=False,
-        )
         support = rest.support
         self._attitude = (float(rest.roll), float(rest.pitch))
-        self.robot_band = _band(self._plate, float(rest.z_m), *self._attitude, points)
+        self.robot_band = (float(band[0]), float(band[1]))
         self.world.set_robot_band(*self.robot_band)  # what the body can hit: its height band
         self._beam_pose = (self._beam_offset(float(rest.z_m), centre), *self._attitude)
         both = support & self._support_prev

@@ -44,6 +44,7 @@ obstacle).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
@@ -195,7 +196,9 @@ class Rough:
     seed: int = 0
     kind: str = field(default="rough", init=False)
 
+    @functools.cached_property
     def _waves(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(kx, ky, phase) of the waves, drawn from ``seed`` once (rad/m, rad/m, rad)."""
         rng = np.random.default_rng(self.seed)
         direction = rng.uniform(0.0, 2.0 * math.pi, ROUGH_WAVES)
         k = 2.0 * math.pi / (self.wavelength_m * rng.uniform(0.7, 1.3, ROUGH_WAVES))
@@ -204,7 +207,7 @@ class Rough:
 
     def height_at(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """The ground's height at world (x, y) (m), within ±amplitude_m."""
-        kx, ky, phase = self._waves()
+        kx, ky, phase = self._waves
         xa = np.asarray(x, dtype=np.float64)[..., None]
         ya = np.asarray(y, dtype=np.float64)[..., None]
         s = np.sin(xa * kx + ya * ky + phase).sum(axis=-1)  # std √(ROUGH_WAVES / 2)

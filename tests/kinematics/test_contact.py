@@ -134,10 +134,10 @@ def test_bad_input_is_refused() -> None:
 
 
 def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
-    """_rest's one-robot path (plain floats) gives the batched numpy path's answer
-    bit for bit: bumpy and flat ground (ties between coplanar triples), tilted starts,
+    """rest_on_ground_unchecked's one-robot path (plain floats) gives the batched numpy
+    path's answer bit for bit: bumpy and flat ground (ties between coplanar triples), tilted starts,
     an off-centre COM, collinear feet (no facet) and NaN ground (the general rules)."""
-    from hexakit.kinematics.contact import _rest
+    from hexakit.kinematics.contact import rest_on_ground_unchecked
 
     rng = np.random.default_rng(7)
 
@@ -159,8 +159,8 @@ def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
         if n % 50 == 25:  # no ground under some feet: NaN heights (the general rules)
             ground = holed
         args = (ground, np.array(roll), np.array(pitch), com, CONTACT_TOLERANCE_M)
-        one = _rest(feet, pose, *args)
-        batch = _rest(
+        one = rest_on_ground_unchecked(feet, pose, *args)
+        batch = rest_on_ground_unchecked(
             feet[None],
             pose[None],
             ground,
@@ -171,6 +171,39 @@ def test_one_robot_in_plain_floats_is_the_batch_to_the_bit() -> None:
         for field, a, b in zip(one._fields, one, batch, strict=True):
             assert np.array_equal(np.asarray(a), np.asarray(b)[0], equal_nan=True), (n, field)
             assert np.shape(a) == np.shape(b)[1:], (n, field)
+
+
+def test_each_robot_of_a_batch_rests_as_it_does_alone() -> None:
+    """A batch of robots whose fits converge after different numbers of corrections (level
+    and steep starts, flat and bumpy ground): each stops when its own tilt is corrected, so
+    its answer is the one-robot answer bit for bit (the loop does not run on for the
+    slowest robot's sake)."""
+    from hexakit.kinematics.contact import rest_on_ground_unchecked
+
+    rng = np.random.default_rng(11)
+    n = 120
+
+    def bumpy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return 0.03 * np.sin(4 * x) * np.cos(3 * y) + 0.1 * x
+
+    feet = neutral_feet(ROBOT) + rng.uniform(-0.015, 0.015, (n, 6, 3))
+    poses = rng.uniform(-1, 1, (n, 3))
+    roll = rng.normal(0, 0.2, n) * (np.arange(n) % 3 != 0)
+    pitch = rng.normal(0, 0.2, n) * (np.arange(n) % 2 == 0)
+    com = np.array([0.01, -0.02, 0.03])
+    batch = rest_on_ground_unchecked(feet, poses, bumpy, roll, pitch, com, CONTACT_TOLERANCE_M)
+    for k in range(n):
+        one = rest_on_ground_unchecked(
+            feet[k],
+            poses[k],
+            bumpy,
+            np.array(roll[k]),
+            np.array(pitch[k]),
+            com,
+            CONTACT_TOLERANCE_M,
+        )
+        for field, a, b in zip(one._fields, one, batch, strict=True):
+            assert np.array_equal(np.asarray(a), np.asarray(b)[k], equal_nan=True), (k, field)
 
 
 # Points on a coarse grid (equal depths, coplanar and collinear triples: the ties) or
@@ -187,7 +220,8 @@ _z = st.one_of(st.sampled_from([0.0, 0.0, 0.01, -0.02]), st.floats(-0.05, 0.05))
 def test_the_facet_in_plain_floats_is_the_batched_facet_to_the_bit(
     points: list[tuple[float, float, float]], com: tuple[float, float]
 ) -> None:
-    """_facet_one (the one-robot fast path of _rest) picks _facet's facet, bit for bit,
+    """_facet_one (the one-robot fast path of rest_on_ground_unchecked) picks _facet's
+    facet, bit for bit,
     or leaves it to _facet (None) only where _facet finds no facet at all."""
     from hexakit.kinematics.contact import _facet, _facet_one
 
