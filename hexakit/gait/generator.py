@@ -743,7 +743,7 @@ class GaitGenerator:
         offset = pose.any(axis=-1)  # without a pose offset the walking frame is the body frame
         if not np.count_nonzero(offset):
             body = feet_walk.copy()
-        elif np.count_nonzero(offset) == len(offset):
+        elif np.count_nonzero(offset) == offset.size:
             body = f.to_body(feet_walk, pose)
         else:
             body = feet_walk.copy()
