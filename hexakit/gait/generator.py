@@ -748,19 +748,20 @@ class GaitGenerator:
         else:
             body = feet_walk.copy()
             body[offset] = f.to_body(feet_walk[offset], pose[offset])
+        # (One robot is solved as (6, 3): numpy's per-call cost is less without the robot
+        # axis, and the angles are the same, element by element.)
+        feet = body[0] if len(body) == 1 else body
         joints, ok = robot_ik_reach(
-            body,
+            feet,
             self.geometry,
             reach_margin_m=f.reach_margin_m,
             check_limits=True,
             limit_margin_rad=self.config.limit_margin_rad,
         )
-        if (
-            np.count_nonzero(ok) < ok.size
-        ):  # a leg out of its reach (not only past a limit): the neutral joints
-            out = ~robot_ik_reach(body, self.geometry, reach_margin_m=f.reach_margin_m)[1]
-            joints = np.where(out[..., None], self._neutral_q, joints)
-        return body, joints, ok
+        if np.count_nonzero(ok) < ok.size:  # a leg out of its reach (not past a limit only)
+            out = ~robot_ik_reach(feet, self.geometry, reach_margin_m=f.reach_margin_m)[1]
+            joints = np.where(out[..., None], self._neutral_q, joints)  # the neutral joints
+        return body, joints.reshape(body.shape), ok.reshape(body.shape[:-1])
 
 
 def _check_callable(f: object, name: str, where: str) -> None:

@@ -87,11 +87,5 @@ def pose_margin(pose: FloatArray, down: BoolArray, feet: FloatArray, com: FloatA
     ``(..., 6, 3)`` (walking frame) and the centre of mass ``com`` (body frame), turned by
     the pose's roll, pitch and yaw, all seen from above (projected along gravity)."""
     R = rotation_rpy(pose[..., 1], pose[..., 2], pose[..., 3])
-    com_w = np.stack(
-        [
-            R[..., 0, 0] * com[0] + R[..., 0, 1] * com[1] + R[..., 0, 2] * com[2],
-            R[..., 1, 0] * com[0] + R[..., 1, 1] * com[1] + R[..., 1, 2] * com[2],
-        ],
-        axis=-1,
-    )
+    com_w = (R[..., :2, :] * com).sum(axis=-1)  # (R·com)[:2], summed in a fixed order
     return np.asarray(stability_margin(feet, down, com_w))

@@ -117,26 +117,17 @@ def _rotation_rpy_scalar(r: float, p: float, y: float) -> FloatArray:
 def rotate_points(R: FloatArray, points: FloatArray) -> FloatArray:
     """``R · p`` for every point: rotations ``(..., 3, 3)``, points ``(..., k, 3)``.
 
-    Written out element by element (``x' = R00·x + R01·y + R02·z``, …), so a robot's
-    points get the same bits whether it is stepped alone or among many (a matrix
-    product may take another summation order for another batch shape)."""
-    Rb = R[..., None, :, :]
-    x, y, z = points[..., 0], points[..., 1], points[..., 2]
-    out = np.empty(np.broadcast_shapes(Rb.shape[:-1], points.shape))
-    for i in range(3):
-        out[..., i] = Rb[..., i, 0] * x + Rb[..., i, 1] * y + Rb[..., i, 2] * z
-    return out
+    ``x'_i = R_i0·x + R_i1·y + R_i2·z`` as a product and a sum over three terms, in that
+    order for any batch shape, so a robot's points get the same bits whether it is
+    stepped alone or among many (a matrix product may take another summation order, with
+    fused multiply-adds, for another batch shape)."""
+    return np.asarray((R[..., None, :, :] * points[..., None, :]).sum(axis=-1))
 
 
 def unrotate_points(R: FloatArray, points: FloatArray) -> FloatArray:
-    """``Rᵀ · p`` for every point (the inverse of :func:`rotate_points`), element by
-    element as it is."""
-    Rb = R[..., None, :, :]
-    x, y, z = points[..., 0], points[..., 1], points[..., 2]
-    out = np.empty(np.broadcast_shapes(Rb.shape[:-1], points.shape))
-    for i in range(3):
-        out[..., i] = Rb[..., 0, i] * x + Rb[..., 1, i] * y + Rb[..., 2, i] * z
-    return out
+    """``Rᵀ · p`` for every point (the inverse of :func:`rotate_points`), summed in the
+    same fixed order."""
+    return np.asarray((points[..., :, :, None] * R[..., None, :, :]).sum(axis=-2))
 
 
 def pose_matrix(pose: ArrayLike) -> FloatArray:
@@ -685,9 +676,9 @@ def band_of_points(
     leg_points: FloatArray | None,
 ) -> tuple[FloatArray, FloatArray]:
     """:func:`body_band` from the plate's corners (:func:`plate_corners`), unchecked (the
-    loop's form), for
-    one robot (``z_m``, ``roll``, ``pitch`` numbers, ``leg_points`` (6, 4, 3)) or many
-    (``(N,)`` and ``(N, 6, 4, 3)``): (z_low, z_high), each ``()`` or ``(N,)``, m.
+    loop's form), for one robot (``z_m``, ``roll``, ``pitch`` numbers, ``leg_points``
+    (6, 4, 3)) or many (``(N,)`` and ``(N, 6, 4, 3)``): (z_low, z_high), each ``()`` or
+    ``(N,)``, m.
 
     A body point's world height above the origin is the third row of R(roll, pitch, 0)
     applied to it, written out element by element (each robot's bits are its own)."""
