@@ -24,6 +24,7 @@
 # No world, no physics: a controller is pure logic, so we can hand it any readings.
 
 # %%
+import dataclasses
 import math
 import os
 import tempfile
@@ -33,7 +34,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from hexakit.iwa import IWA, IWAParams, Observation, PaperIWA
-from hexakit.sim import Simulation, controller_for, metrics
+from hexakit.sim import Simulation, controller_for, metrics, run_batch
 from hexakit.world import load_scenario, parse_scenario
 from hexakit.world.fields import random_field
 
@@ -243,11 +244,11 @@ if QUICK:  # the test suite's short version: the paper's rules against all of th
     variants = {k: variants[k] for k in ("iwa-paper", "iwa")}
 table = {}
 print(f"{'variant':<16} reached  collisions  mean time   ({len(seeds)} fields)")
+fields = [dataclasses.replace(random_field(seed), duration_s=100.0) for seed in seeds]
 for label, (name, switches) in variants.items():
-    runs = []
-    for seed in seeds:
-        sc = random_field(seed)
-        runs.append(metrics(Simulation(sc, controller_for(sc, name, switches)).run(100.0)))
+    # All the fields at once: run_batch steps the runs together, each log its run's alone.
+    brains = [controller_for(sc, name, switches) for sc in fields]
+    runs = [metrics(log) for log in run_batch(fields, brains)]
     reached = [r for r in runs if r["reached_goal"]]
     mean_t = np.mean([r["time_to_goal_s"] for r in reached]) if reached else math.nan
     table[label] = (len(reached), sum(r["collisions"] for r in runs))

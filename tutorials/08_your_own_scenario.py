@@ -25,7 +25,7 @@ import numpy as np
 
 from hexakit.plots.common import save
 from hexakit.plots.figures import Run, fig9_trajectories, fig12_feet_x, sensors
-from hexakit.sim import Simulation, metrics
+from hexakit.sim import Simulation, metrics, run_batch
 from hexakit.world import ScenarioError, load_scenario
 from hexakit.world.fields import random_field
 
@@ -124,7 +124,7 @@ rate: list[float] = []
 collisions: list[int] = []
 for n in counts:
     fields = [random_field(s, n_obstacles=n, length_m=3.0) for s in seeds]
-    results = [metrics(Simulation(f).run()) for f in fields]
+    results = [metrics(log) for log in run_batch(fields)]  # the fields stepped together
     rate.append(float(np.mean([r["reached_goal"] for r in results])))
     collisions.append(sum(r["collisions"] for r in results))
     print(f"{n} obstacles: {rate[-1]:.0%} reached, collisions {collisions[-1]}")

@@ -49,7 +49,7 @@ from hexakit.plots.common import (
 )
 from hexakit.plots.flowchart import iwa_flowcharts, tuning_loop
 from hexakit.plots.mapping import map_snapshots
-from hexakit.sim import SimLog, Simulation, controller_for, metrics
+from hexakit.sim import SimLog, Simulation, controller_for, metrics, run_batch
 from hexakit.world import Scenario, load_scenario, parse_scenario, robot_radius
 from hexakit.world.sensors import HEIGHT_BEAMS
 
@@ -472,10 +472,17 @@ NAVIGATOR_RUN = "navigator-multi"
 """The run behind the ``map`` figure: ``multi`` walked by the map-and-plan navigator."""
 
 
+def scene_spec(name: str, controller: str | None = None) -> tuple[Scenario, Any]:
+    """A built-in scene and its own controller (the IWA), or ``controller``: what
+    :func:`scene_run` runs."""
+    sc = load_scenario(name)
+    return sc, controller_for(sc, controller)
+
+
 def scene_run(name: str, controller: str | None = None) -> Run:
     """Run a built-in scene with its own controller (the IWA), or ``controller``."""
-    sc = load_scenario(name)
-    return Run(sc, Simulation(sc, controller_for(sc, controller)).run())
+    sc, brain = scene_spec(name, controller)
+    return Run(sc, Simulation(sc, brain).run())
 
 
 def map_figure(run: Run, panels: int = 6) -> Figure:
@@ -494,10 +501,16 @@ def map_figure(run: Run, panels: int = 6) -> Figure:
     )
 
 
+def motion_spec(name: str) -> tuple[Scenario, Any]:
+    """An empty world and one of :data:`MOTIONS` for 4 s: what :func:`motion_run` runs."""
+    sc = parse_scenario(_EMPTY.format(name=name), f"motion:{name}")
+    return sc, FixedCommand(MOTIONS[name])
+
+
 def motion_run(name: str) -> Run:
     """Walk 4 s in an empty world with one of :data:`MOTIONS` (for Fig. 10)."""
-    sc = parse_scenario(_EMPTY.format(name=name), f"motion:{name}")
-    return Run(sc, Simulation(sc, FixedCommand(MOTIONS[name])).run())
+    sc, brain = motion_spec(name)
+    return Run(sc, Simulation(sc, brain).run())
 
 
 MOTION_SEQUENCE_RUN = "motion-sequence"
@@ -538,12 +551,18 @@ def _sequence_text(stretch_s: float = MOTION_STRETCH_S) -> str:
     )
 
 
+def sequence_spec(stretch_s: float | None = None) -> tuple[Scenario, Any]:
+    """The empty world and every motion of :data:`MOTIONS` in turn: what
+    :func:`sequence_run` runs."""
+    s = MOTION_STRETCH_S if stretch_s is None else stretch_s
+    return parse_scenario(_sequence_text(s), "motion:sequence"), MotionSequence(s)
+
+
 def sequence_run(stretch_s: float | None = None) -> Run:
     """Walk every motion of :data:`MOTIONS` in turn, each for ``stretch_s`` (default
     :data:`MOTION_STRETCH_S`), without stopping (Fig. 10, continuous)."""
-    s = MOTION_STRETCH_S if stretch_s is None else stretch_s
-    sc = parse_scenario(_sequence_text(s), "motion:sequence")
-    return Run(sc, Simulation(sc, MotionSequence(s)).run())
+    sc, brain = sequence_spec(stretch_s)
+    return Run(sc, Simulation(sc, brain).run())
 
 
 FIGURE_STEMS = (
@@ -592,6 +611,17 @@ def _logged_run(path: Path, key: str) -> Run:
     return Run(parse_scenario(log.scenario_text, f"log:{key}", robot_radius(log.geometry)), log)
 
 
+def _spec(key: str) -> tuple[Scenario, Any]:
+    """The scenario and controller of one of :func:`make_figures`'s runs."""
+    if key == MOTION_SEQUENCE_RUN:
+        return sequence_spec()
+    if key.startswith("motion-"):
+        return motion_spec(key[7:].replace("-", " "))
+    if key == NAVIGATOR_RUN:
+        return scene_spec("multi", "navigator")
+    return scene_spec(key)
+
+
 def make_figures(
     out: str | Path,
     *,
@@ -625,18 +655,16 @@ def make_figures(
     for path in planned:
         if path.exists() or path.is_symlink():
             output_file(path, "figures --out")
-    for key in names:  # every log is read (or run) before anything is written
-        tell(f"run {key}")
-        if from_logs is not None:
+    # Every log is read (or run) before anything is written.
+    if from_logs is not None:
+        for key in names:
+            tell(f"run {key}")
             runs[key] = _logged_run(Path(from_logs) / f"{key}.npz", key)
-        elif key == MOTION_SEQUENCE_RUN:
-            runs[key] = sequence_run()
-        elif key.startswith("motion-"):
-            runs[key] = motion_run(key[7:].replace("-", " "))
-        elif key == NAVIGATOR_RUN:
-            runs[key] = scene_run("multi", "navigator")
-        else:
-            runs[key] = scene_run(key)
+    else:  # all the runs stepped together (each log is its run's alone)
+        tell(f"run {', '.join(names)} (together)")
+        specs = [_spec(key) for key in names]
+        logs = run_batch([sc for sc, _ in specs], [brain for _, brain in specs])
+        runs = {key: Run(sc, log) for key, (sc, _), log in zip(names, specs, logs, strict=True)}
     out_dir.mkdir(parents=True, exist_ok=True)
     if from_logs is None:
         logs_dir.mkdir(exist_ok=True)
@@ -683,9 +711,12 @@ __all__ = [
     "footfall",
     "make_figures",
     "motion_run",
+    "motion_spec",
     "scene_run",
+    "scene_spec",
     "sensors",
     "sequence_run",
+    "sequence_spec",
     "stability",
     "tracking",
 ]
