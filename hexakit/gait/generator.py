@@ -527,7 +527,7 @@ class GaitGenerator:
         # to_body(p, d) after the body's displacement d. Each leg has one point of the
         # ground to move so: its foot on the ground (or in a hollow), or its swing's
         # lift-off point.
-        moved = twist_displacement(twist[:, 0], twist[:, 1], twist[:, 2], dt)  # (N, 3)
+        moved = self._displacement(twist, dt)  # (N, 3)
         sw, feet = self._swings, self._feet
         stance = self._stance
         air = ~stance & in_swing  # swinging
@@ -535,7 +535,8 @@ class GaitGenerator:
         points = np.stack(
             [np.where(air, sw.lx, feet[..., 0]), np.where(air, sw.ly, feet[..., 1])], axis=-1
         )
-        ground_xy = to_body(points, moved[:, None, :])  # (N, 6, 2)
+        # (One robot turns its six points by one angle: rotate's float path, the same bits.)
+        ground_xy = to_body(points, moved[0] if n == 1 else moved[:, None, :])  # (N, 6, 2)
 
         # Stance (or landed early): the foot is fixed on the ground, p <- Rz(-θ)·(p - d).
         # A hollow: go down, at rest relative to the ground horizontally.
@@ -640,6 +641,16 @@ class GaitGenerator:
             joints=one(joints),
             margin_m=float(margin[0]) if self.robots is None else margin,
         )
+
+    @staticmethod
+    def _displacement(twist: FloatArray, dt: float) -> FloatArray:
+        """Where each robot's body goes in ``dt`` s at its ``twist`` (N, 3):
+        :func:`~hexakit.gait.command.twist_displacement`, (N, 3). One robot takes its
+        float form (the same operations, a tenth of the numpy calls' cost)."""
+        if len(twist) == 1:
+            vx, vy, wz = twist[0].tolist()
+            return np.array([twist_displacement(vx, vy, wz, dt)])
+        return twist_displacement(twist[:, 0], twist[:, 1], twist[:, 2], dt)
 
     def _rates(self, dt: float) -> tuple[FloatArray, FloatArray]:
         """The slew limits per tick of ``dt`` s: of the twist (vx, vy, wz) and of the pose

@@ -111,20 +111,19 @@ def test_robots_dropped_from_a_batch_leave_the_others_as_they_were() -> None:
     seeds = [1, 2, 3, 4]
     grounds = [bumps(s) for s in seeds]
     cmds = [commands(s, 120) for s in seeds]
-    alone = [GaitGenerator(ROBOT) for _ in seeds]
-    for g, ground in zip(alone, grounds, strict=True):
-        g.reset(ground=ground)
-    # Two robots stacked from gaits that have already walked on their own.
-    for g, c, ground in zip(alone[:2], cmds[:2], grounds[:2], strict=True):
-        for t in range(40):
-            g.step(0.01, c[t], ground)
-    copies = [GaitGenerator(ROBOT) for _ in seeds]
-    for g, ground in zip(copies, grounds, strict=True):
-        g.reset(ground=ground)
-    for g, c, ground in zip(copies[:2], cmds[:2], grounds[:2], strict=True):
-        for t in range(40):
-            g.step(0.01, c[t], ground)
-    many = GaitGenerator.stacked(copies)
+
+    def gaits() -> list[GaitGenerator]:
+        """One gait per robot, the first two having walked 40 ticks on their own."""
+        out = [GaitGenerator(ROBOT) for _ in seeds]
+        for g, ground in zip(out, grounds, strict=True):
+            g.reset(ground=ground)
+        for g, c, ground in zip(out[:2], cmds[:2], grounds[:2], strict=True):
+            for t in range(40):
+                g.step(0.01, c[t], ground)
+        return out
+
+    alone = gaits()
+    many = GaitGenerator.stacked(gaits())  # robots stacked from gaits that have walked
     live = [0, 1, 2, 3]
     for t in range(80):
         if t == 30:
