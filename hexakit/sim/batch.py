@@ -1,9 +1,13 @@
 """Many runs stepped together: :func:`run_batch`.
 
-Each run keeps its own world, gait and controller; every tick the joints of all the
-runs still going advance in one ``(N, 6, 3)`` bank and their joint points come from one
-forward-kinematics call. A run that ends drops out. Each log equals the log of its run
-alone (:class:`~hexakit.sim.loop.Simulation`), wall time aside.
+Each run keeps its own world and controller. Every tick, for all the runs still going
+at once: the gait (one batched :class:`~hexakit.gait.GaitGenerator` per gait config,
+its state ``(N, 6)`` arrays), the gravity load, the joints (one ``(N, 6, 3)`` bank),
+the joint points, the ground contact and the body's height band. Per run still: the
+sensors and the controller, the ground and foothold questions of the gait (each run's
+own world, :meth:`_Group._ask`), the odometry, the pymunk world step and the log row.
+A run that ends drops out. Each log equals the log of its run alone
+(:class:`~hexakit.sim.loop.Simulation`), wall time aside (tested).
 """
 
 from __future__ import annotations
@@ -50,13 +54,15 @@ def run_batch(
 ) -> list[SimLog]:
     """Run several independent simulations stepped together; each log is its run's alone.
 
-    Every tick, each unfinished run does its sensors, controller and gait; then the
-    joints of all of them advance together (:func:`~hexakit.control.advance_together`,
-    one ``(N, 6, 3)`` array) and their joint points and feet come from one
-    :func:`~hexakit.kinematics.body.robot_points` call; then each run does its contact,
-    odometry, world step and log row. A run that ends (goal, duration, step cap) drops
-    out of the next ticks. Every number is computed as :meth:`Simulation.run` computes
-    it, so each log equals the log of that run alone, wall time aside (tested).
+    Every tick, each unfinished run reads its sensors and its controller decides; then
+    the gait of all of them steps as one batched generator (per gait config), their
+    joints advance together (:func:`~hexakit.control.advance_together`, one
+    ``(N, 6, 3)`` array), their joint points and feet come from one
+    :func:`~hexakit.kinematics.body.robot_points` call and their contact and height
+    band from one call each; then each run does its odometry, world step and log row.
+    A run that ends (goal, duration, step cap) drops out of the next ticks. Every
+    number is computed as :meth:`Simulation.run` computes it, so each log equals the
+    log of that run alone, wall time aside (tested).
 
     Parameters
     ----------
