@@ -363,3 +363,32 @@ def test_step_returns_the_record_of_its_tick() -> None:
     assert ticks[-1].stop_reason == log.stop_reason == "duration"
     again = sim.step()
     assert again is ticks[-1] and not again and sim.tick == len(log.t)
+
+
+def test_a_run_interrupted_between_ticks_says_it_is_over() -> None:
+    """Ctrl-C stops run(); step() after it answers done, "interrupted", and steps no more
+    (its record was the last finished tick's, true, so `while sim.step()` spun for ever);
+    stopped before its first tick it answers the start."""
+    sc = parse_scenario(EMPTY.format(duration=5.0), "t")
+    sim = Simulation(sc, FixedCommand(command=MotionCommand.forward(0.1)))
+    real = sim._after_joints
+    calls = {"n": 0}
+
+    def interrupt_at_50(*args: object) -> object:
+        calls["n"] += 1
+        if calls["n"] == 50:
+            raise KeyboardInterrupt
+        return real(*args)  # type: ignore[arg-type]
+
+    sim._after_joints = interrupt_at_50  # type: ignore[method-assign]
+    with pytest.raises(KeyboardInterrupt):
+        sim.run()
+    tick = sim.step()
+    assert tick.done and not tick and tick.stop_reason == "interrupted" and tick.index == 49
+    assert sim.step() == tick and sim.tick == 49
+    first = Simulation(sc, FixedCommand(command=MotionCommand.forward(0.1)))
+    first._after_joints = lambda *a: (_ for _ in ()).throw(KeyboardInterrupt())  # type: ignore[method-assign]
+    with pytest.raises(KeyboardInterrupt):
+        first.run()
+    start = first.step()
+    assert start.done and start.index == 0 and start.stop_reason == "interrupted"

@@ -225,8 +225,9 @@ def twist_displacement(
         one_minus_c = 2.0 * math.sin(0.5 * theta) ** 2  # = 1 − cos θ, without cancellation
         return ((s * vx - one_minus_c * vy) / wz, (one_minus_c * vx + s * vy) / wz, theta)
     a_vx, a_vy, a_wz, a_dt = (np.asarray(v, dtype=np.float64) for v in (vx, vy, wz, dt))
-    theta_a = a_wz * a_dt
-    out = np.empty((*theta_a.shape, 3))
+    shape = np.broadcast_shapes(a_vx.shape, a_vy.shape, a_wz.shape, a_dt.shape)
+    theta_a = np.broadcast_to(a_wz * a_dt, shape)
+    out = np.empty((*shape, 3))
     small = np.abs(theta_a) < 1e-12  # the series, as above, where the turn is that small
     if small.any():
         half_a = 0.5 * a_wz * a_dt * a_dt

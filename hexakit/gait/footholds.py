@@ -13,8 +13,9 @@ A layer of the gait (:mod:`hexakit.gait.generator` sequences the layers).
   limits (with margins; the stroke to 1.5 times its length, for transients) and
   scales the command down until they fit (pose offsets first, by their own factor; a
   raised step height is lowered, by its own). It is a per-robot question asked only
-  when a robot's command changes, and a pure function of the command: its answers are
-  kept, and robots of one batch share them.
+  when a robot's command changes (its search starts from the robot's last scales); the
+  stroke and pose checks it makes are pure functions of their arguments, so their
+  answers are kept, and robots of one batch share them.
 
 Walking-frame points (metres), arrays with a leading robot axis where batched.
 """

@@ -373,6 +373,16 @@ class GaitGenerator:
         """The gait cycle phase φ in [0, 1): a float (one robot) or (N,)."""
         return float(self._phase[0]) if self.robots is None else self._phase.copy()
 
+    @phase.setter
+    def phase(self, value: Any) -> None:
+        self._phase = np.broadcast_to(
+            np.asarray(value, dtype=np.float64) % 1.0, (self.size,)
+        ).copy()
+
+    def __repr__(self) -> str:
+        robots = "" if self.robots is None else f", robots={self.robots}"
+        return f"GaitGenerator({self.geometry!r}, {self.config!r}{robots})"
+
     @property
     def feet_walking_frame(self) -> FloatArray:
         """Current feet ``(6, 3)`` (or ``(N, 6, 3)``) in the walking frame (no pose
@@ -418,7 +428,7 @@ class GaitGenerator:
 
         def one(rows: IntArray, xy: FloatArray) -> NDArray[np.generic]:
             flat = xy.reshape(-1, 2)
-            answer = np.asarray(f(flat))
+            answer = np.asarray(f(flat)).reshape(-1)  # (k, 1) is one answer per point too
             if answer.shape != (len(flat),):
                 kind = "one finite height (m)" if what == "ground" else "one True/False"
                 raise GaitError(
@@ -463,17 +473,22 @@ class GaitGenerator:
             ``foothold_ok(xy) -> ok`` (N robots: ``foothold_ok(rows, xy)``), True where a
             foot may stand (not in an obstacle). Default: everywhere.
         """
-        if not (isinstance(dt, float | int) and math.isfinite(dt) and dt > 0):
+        try:
+            dt = float(dt)
+        except (TypeError, ValueError):
+            dt = math.nan
+        if not (math.isfinite(dt) and dt > 0):
             raise GaitError(
                 f"GaitGenerator.step: dt must be a positive number of seconds, got {dt!r}"
             )
         n = self.size
-        commands = [command] * n if isinstance(command, MotionCommand) else list(command)
-        if len(commands) != n or not all(isinstance(cm, MotionCommand) for cm in commands):
-            raise GaitError(
-                f"GaitGenerator.step: command must be a MotionCommand or {n} of them, "
-                f"got {command!r}"
-            )
+        if isinstance(command, MotionCommand):
+            commands = [command] * n
+        else:
+            commands = list(command) if isinstance(command, list | tuple) else []
+            if len(commands) != n or not all(isinstance(c, MotionCommand) for c in commands):
+                allowed = "a MotionCommand" + ("" if self.robots is None else f" or {n} of them")
+                raise GaitError(f"GaitGenerator.step: command must be {allowed}, got {command!r}")
         _check_callable(ground, "ground", "GaitGenerator.step")
         _check_callable(foothold_ok, "foothold_ok", "GaitGenerator.step")
         c = self.config

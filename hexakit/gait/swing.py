@@ -59,7 +59,7 @@ def lift(u: float | FloatArray, height: float | FloatArray) -> float | FloatArra
     """The vertical swing profile h·(1 − cos 2πu)/2: 0 → h → 0, zero slope at both ends.
 
     ``u`` a float or an array, as for :func:`cycloid`."""
-    if isinstance(u, float) and isinstance(height, float):
+    if isinstance(u, float) and isinstance(height, float | int):
         return height * 0.5 * (1.0 - math.cos(2.0 * math.pi * u))
     return np.asarray(height * 0.5 * (1.0 - np.cos(2.0 * np.pi * np.asarray(u))))
 

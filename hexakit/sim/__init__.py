@@ -21,6 +21,8 @@ from hexakit.sim.batch import ControllerChoice, run_batch
 from hexakit.sim.config import SimConfig
 from hexakit.sim.loop import Simulation, Tick
 from hexakit.sim.replay import replay
+from hexakit.simlog import BLOCK_TICKS as BLOCK_TICKS
+from hexakit.simlog import MAX_RESERVED_TICKS as MAX_RESERVED_TICKS
 from hexakit.simlog import SimLog, metrics, save_outputs
 
 __all__ = [

@@ -125,8 +125,8 @@ class Tick:
     """(x, y, z, roll, pitch, yaw) of the body at the end of the tick: m, world frame, rad."""
     twist: tuple[float, float, float]
     """(vx, vy, wz) the supporting feet gave the body, m/s and rad/s, heading frame."""
-    support: BoolArray
-    """(6,) the feet bearing the body (ground contact from the feet)."""
+    support: tuple[bool, ...]
+    """The six feet bearing the body (ground contact from the feet), in leg order."""
     sensed: bool
     """The sensors read and the controller decided at the start of this tick."""
     state: str
@@ -337,9 +337,7 @@ class Simulation:
         the last tick's record comes back, its ``done`` True. A :class:`Tick` is true while
         the run goes on, so ``while sim.step(): ...`` runs a simulation to its end."""
         if self.done:
-            if self.last_tick is None:  # pragma: no cover - done only after a tick
-                raise HexakitError("the simulation is over before its first tick")
-            return self.last_tick
+            return self._ended()
         t0 = time.perf_counter()
         cfg = self.config
         self._sense()
@@ -363,6 +361,30 @@ class Simulation:
         tick = self._after_joints(out.joints, out.clipped, res, points, centre, rest, band)
         self._wall += time.perf_counter() - t0
         return tick
+
+    def _ended(self) -> Tick:
+        """The record a run that is over answers with: its last tick's, saying it is done
+        and why (a run stopped between ticks, by Ctrl-C, says so too; before any tick,
+        the start)."""
+        last = self.last_tick
+        if last is not None and last.done:
+            return last
+        if last is None:
+            x, y, yaw = self.world.pose
+            last = Tick(
+                0,
+                0.0,
+                (x, y, 0.0, 0.0, 0.0, yaw),
+                (0.0, 0.0, 0.0),
+                tuple([True] * 6),
+                False,
+                self.brain.state,
+                math.nan,
+                0,
+                False,
+                None,
+            )
+        return dataclasses.replace(last, done=True, stop_reason=self.stop_reason)
 
     def _sense(self) -> None:
         """At the sensor period: the sensors read and the controller decides (its map
@@ -464,7 +486,7 @@ class Simulation:
             t_s=self.time_s,
             pose=tuple(cols.pose[k].tolist()),
             twist=twist,
-            support=support,
+            support=tuple(support.tolist()),
             sensed=sensed,
             state=self.brain.state,
             clearance_m=float(cols.clearance[k]),
@@ -509,6 +531,7 @@ class Simulation:
                     progress(self.time_s)
         except KeyboardInterrupt:
             self.done, self.stop_reason = True, "interrupted"
+            self.last_tick = self._ended()
             raise
         if progress is not None:
             progress(self.time_s)

@@ -246,3 +246,31 @@ def test_robots_stalled_or_held_in_worlds_of_their_own_are_the_robots_alone() ->
         sw = many._swings
         shortened |= (sw.planned & (sw.k < 1.0)).any(axis=-1)
     assert stalled[0] > 0 and shortened.sum() >= 4  # the branches were taken
+
+
+def test_a_gait_refuses_a_command_that_is_none_and_takes_answers_as_columns() -> None:
+    gait = GaitGenerator(ROBOT)
+    for bad in (None, 0.1, "forward"):
+        with pytest.raises(GaitError, match=r"command must be a MotionCommand, got"):
+            gait.step(0.01, bad)  # type: ignore[arg-type]
+    with pytest.raises(GaitError, match="dt must be a positive number"):
+        gait.step("soon", MotionCommand())  # type: ignore[arg-type]
+    out = gait.step(np.float32(0.01), MotionCommand.forward(0.1), lambda xy: np.zeros((len(xy), 1)))
+    assert out.feet.shape == (6, 3)
+    gait.phase = 0.25
+    assert gait.phase == 0.25 and "robots" not in repr(gait)
+    assert "robots=2" in repr(GaitGenerator(ROBOT, robots=2))
+
+
+def test_twist_displacement_broadcasts_every_argument() -> None:
+    from hexakit.gait import twist_displacement
+
+    many = twist_displacement(np.array([0.1, 0.2]), 0.0, 0.5, 1.0)
+    assert many.shape == (2, 3)
+    for i, vx in enumerate((0.1, 0.2)):
+        np.testing.assert_array_equal(many[i], twist_displacement(vx, 0.0, 0.5, 1.0))
+    mixed = twist_displacement(0.1, 0.0, np.array([0.0, 1e-14, 0.5]), np.array([[1.0], [2.0]]))
+    assert mixed.shape == (2, 3, 3)
+    for j, dt in enumerate((1.0, 2.0)):
+        for k, wz in enumerate((0.0, 1e-14, 0.5)):
+            np.testing.assert_array_equal(mixed[j, k], twist_displacement(0.1, 0.0, wz, dt))
