@@ -162,8 +162,9 @@ height = 0.3
 dead_end = parse_scenario(DEAD_END, "tutorial")
 u = {}
 fig, axes = plt.subplots(1, 2, figsize=(9, 4))
-for ax, name in zip(axes, ["iwa-paper", "iwa"], strict=True):
-    log = Simulation(dead_end, controller_for(dead_end, name)).run()
+pair = ["iwa-paper", "iwa"]
+both = run_batch([dead_end, dead_end], [controller_for(dead_end, n) for n in pair])
+for ax, name, log in zip(axes, pair, both, strict=True):
     u[name] = metrics(log)
     draw(ax, dead_end, log, f"{name}: reached {u[name]['reached_goal']}")
 fig.tight_layout()
@@ -245,10 +246,13 @@ if QUICK:  # the test suite's short version: the paper's rules against all of th
 table = {}
 print(f"{'variant':<16} reached  collisions  mean time   ({len(seeds)} fields)")
 fields = [dataclasses.replace(random_field(seed), duration_s=100.0) for seed in seeds]
-for label, (name, switches) in variants.items():
-    # All the fields at once: run_batch steps the runs together, each log its run's alone.
-    brains = [controller_for(sc, name, switches) for sc in fields]
-    runs = [metrics(log) for log in run_batch(fields, brains)]
+# Every variant on every field at once: run_batch steps the runs together, each log its
+# run's alone.
+jobs = [(label, sc) for label in variants for sc in fields]
+brains = [controller_for(sc, *variants[label]) for label, sc in jobs]
+logs = run_batch([sc for _, sc in jobs], brains)
+for label in variants:
+    runs = [metrics(log) for (lab, _), log in zip(jobs, logs, strict=True) if lab == label]
     reached = [r for r in runs if r["reached_goal"]]
     mean_t = np.mean([r["time_to_goal_s"] for r in reached]) if reached else math.nan
     table[label] = (len(reached), sum(r["collisions"] for r in runs))
