@@ -8,9 +8,8 @@ radians). Rotating a vector by θ is
 
 and a point in the body frame is in the world at ``p_world = R(yaw)·p_body + (x, y)``.
 Arrays of points are ``(..., 2)`` and broadcast against poses of shape ``(..., 3)``;
-the scalar forms (:func:`rotate_xy`, :func:`to_world_xy`, :func:`to_body_xy`, and
-:func:`to_body_xy_many` for a few points and one pose) are for the single points of a
-controller's decision or the gait's six feet, where numpy's overhead would dominate.
+the scalar forms (:func:`rotate_xy`, :func:`to_world_xy`, :func:`to_body_xy`) are for
+the single points of a controller's decision, where numpy's overhead would dominate.
 
 >>> [round(v, 12) for v in rotate_xy(1.0, 0.0, math.pi / 2)]
 [0.0, 1.0]
@@ -32,7 +31,6 @@ __all__ = [
     "rotate_xy",
     "to_body",
     "to_body_xy",
-    "to_body_xy_many",
     "to_world",
     "to_world_xy",
     "wrap",
@@ -63,16 +61,6 @@ def to_world_xy(x: float, y: float, pose: tuple[float, float, float]) -> tuple[f
 def to_body_xy(x: float, y: float, pose: tuple[float, float, float]) -> tuple[float, float]:
     """A world-frame point (m) in the frame of a body at ``pose`` (x, y, yaw)."""
     return rotate_xy(x - pose[0], y - pose[1], -pose[2])
-
-
-def to_body_xy_many(
-    points: list[tuple[float, float]], pose: tuple[float, float, float]
-) -> list[tuple[float, float]]:
-    """:func:`to_body_xy` of several world-frame points (x, y), metres, for one ``pose``:
-    the same operations point by point, the rotation's cosine and sine computed once."""
-    px, py, yaw = pose
-    c, s = math.cos(-yaw), math.sin(-yaw)
-    return [_turn(x - px, y - py, c, s) for x, y in points]
 
 
 def rotate(points: ArrayLike, theta: ArrayLike) -> FloatArray:

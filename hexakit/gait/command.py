@@ -257,8 +257,8 @@ def ground_motion(points: FloatArray, vx: float, vy: float, wz: float, dt: float
     ``Rz(−θ) · (p − d)`` afterwards (``d``, θ from :func:`twist_displacement`). This is
     how a stance foot moves in the body frame: exactly opposite the body's motion,
     about the instantaneous turning centre. ``z`` is unchanged. It is
-    :func:`hexakit.planar.to_body` of the points for a body at ``(dx, dy, θ)``; the gait
-    moves its six feet one by one with the scalar form, :func:`hexakit.planar.to_body_xy`.
+    :func:`hexakit.planar.to_body` of the points for a body at ``(dx, dy, θ)``, as the
+    gait moves every robot's stance feet (:meth:`hexakit.gait.GaitGenerator.step`).
     """
     out = np.array(points, dtype=np.float64, copy=True)
     out[..., :2] = to_body(out[..., :2], twist_displacement(vx, vy, wz, dt))

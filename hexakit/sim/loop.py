@@ -28,9 +28,9 @@ happened in the tick (:class:`Tick`).
 
 :func:`~hexakit.sim.run_batch` steps many runs together, tick by tick: each run's
 sensors and controller (:meth:`Simulation._sense`), then the gait of all of them in one
-batched :class:`~hexakit.gait.GaitGenerator`, their joints in one bank and their joint
-points in one call, then each run's contact, odometry, world and log row
-(:meth:`Simulation._after_joints`); each log is the log of its run alone.
+batched :class:`~hexakit.gait.GaitGenerator`, their joints in one bank, their joint
+points, contact and height band in one call each, then each run's odometry, world and
+log row (:meth:`Simulation._after_joints`); each log is the log of its run alone.
 """
 
 from __future__ import annotations

@@ -244,28 +244,8 @@ def test_the_stroke_checks_kept_answers_are_the_fresh_ones() -> None:
 
 @given(st.floats(0.0, 1.0), st.floats(0.0, 0.1))
 def test_the_swing_profiles_of_one_leg_are_those_of_an_array(u: float, height: float) -> None:
-    """The gait's tick asks cycloid and lift of one float per leg: the same numbers, to
-    the bit, as the array form the stroke checks use."""
+    """cycloid and lift of one float give the same numbers, to the bit, as their array
+    form (the one the gait and the stroke checks use)."""
     assert cycloid(u) == float(cycloid(np.array([u]))[0])
     assert lift(u, height) == float(lift(np.array([u]), height)[0])
     assert isinstance(cycloid(u), float) and isinstance(lift(u, height), float)
-
-
-_coord = st.floats(-10.0, 10.0, allow_nan=False)
-
-
-@settings(max_examples=200, deadline=None)
-@given(
-    st.lists(st.tuples(_coord, _coord), min_size=0, max_size=8),
-    st.tuples(_coord, _coord, st.floats(-7.0, 7.0)),
-)
-def test_many_points_to_the_body_are_each_point_to_the_body_to_the_bit(
-    points: list[tuple[float, float]], pose: tuple[float, float, float]
-) -> None:
-    """The gait moves its six ground points with one to_body_xy_many (the rotation's
-    cosine and sine once): each point as to_body_xy gives it, bit for bit."""
-    from hexakit.planar import to_body_xy, to_body_xy_many
-
-    many = to_body_xy_many(points, pose)
-    one = [to_body_xy(x, y, pose) for x, y in points]
-    assert np.array_equal(np.array(many).reshape(-1, 2), np.array(one).reshape(-1, 2))
