@@ -77,7 +77,9 @@ def main() -> None:
         print(json.dumps(measure(args.worker, args.seconds, alone=False)))
         return
     sizes = [int(v) for v in args.sizes.split(",")]
-    dt = 0.01
+    from hexakit.sim import SimConfig
+
+    dt = SimConfig().gait_dt_s  # the gait tick, s
     print(f"load average {os.getloadavg()[0]:.2f}; {args.seconds:g} simulated s per run")
     print("    N   µs/robot-tick   × real time/robot   goal    alone (≤ 8 runs)   baseline")
     for n in sizes:
