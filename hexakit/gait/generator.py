@@ -503,7 +503,8 @@ class GaitGenerator:
         twist = toward(self._twist, self._target_twist, twist_rates)
         self._twist = twist
         retarget = (twist != self._touchdown_twist).any(axis=-1)
-        if np.count_nonzero(retarget):
+        retargeted = np.count_nonzero(retarget) > 0
+        if retargeted:
             # The touch-down points: the neutral feet where the stance flow was half a
             # stance earlier.
             t = twist[retarget]
@@ -529,14 +530,16 @@ class GaitGenerator:
             in_swing &= ~waiting
             u_all = np.where(waiting, 0.0, u_all)
             lifting &= ~waiting
-        t_left = (1.0 - u_all) * c.swing_time_s
         lifts = lifting.any(axis=-1)
-        if np.count_nonzero(lifts):
-            self._plan_swings(lifting, G, F, t_left)
-        if F is not None:  # a changed target: the steps under way checked again
-            swinging = in_swing & ~self._stance & (retarget & ~lifts)[:, None]
-            if np.count_nonzero(swinging):
-                self._shorten_steps(swinging, F, t_left)
+        any_lifts = np.count_nonzero(lifts) > 0
+        if any_lifts or (F is not None and retargeted):
+            t_left = (1.0 - u_all) * c.swing_time_s  # (N, 6) s to touch-down
+            if any_lifts:
+                self._plan_swings(lifting, G, F, t_left)
+            if F is not None and retargeted:  # a changed target: the steps under way again
+                swinging = in_swing & ~self._stance & (retarget & ~lifts)[:, None]
+                if np.count_nonzero(swinging):
+                    self._shorten_steps(swinging, F, t_left)
 
         # A point of the ground moves in the walking frame opposite the body: it is at
         # to_body(p, d) after the body's displacement d. Each leg has one point of the
@@ -547,9 +550,8 @@ class GaitGenerator:
         stance = self._stance
         air = ~stance & in_swing  # swinging
         hollow = ~stance & ~in_swing  # swing time over, the foot still in the air
-        points = np.stack(
-            [np.where(air, sw.lx, feet[..., 0]), np.where(air, sw.ly, feet[..., 1])], axis=-1
-        )
+        air3 = air[..., None]
+        points = np.where(air3, sw.lift_xy, feet[..., :2])
         # (One robot turns its six points by one angle: rotate's float path, the same bits.)
         ground_xy = to_body(points, moved[0] if n == 1 else moved[:, None, :])  # (N, 6, 2)
 
@@ -563,13 +565,12 @@ class GaitGenerator:
         swing_s = np.where(hollow, 1.0, 0.0)
         # Swing: the lift-off point moves as a stance foot does (a shortened step ends
         # between it and the nominal touch-down; k = 0 puts the foot back where it stood).
-        sw.lx = np.where(air, ground_xy[..., 0], sw.lx)
-        sw.ly = np.where(air, ground_xy[..., 1], sw.ly)
-        s_prev = np.where(lifting, 0.0, self._swing_s) if np.count_nonzero(lifts) else self._swing_s
+        sw.lift_xy = np.where(air3, ground_xy, sw.lift_xy)
+        s_prev = np.where(lifting, 0.0, self._swing_s) if any_lifts else self._swing_s
         swung, s_new = swing_feet(
             feet, sw, self._touchdown, u_all, s_prev, c.max_swing_speed_mps * dt, dt
         )
-        new = np.where(air[..., None], swung, new)
+        new = np.where(air3, swung, new)
         swing_s = np.where(air, s_new, swing_s)
         probe = hollow | (air & (u_all > 0.5))  # legs to check against the ground under them
 
@@ -620,10 +621,8 @@ class GaitGenerator:
                 back = stall[:, None] & carried
                 new[..., :2] = np.where(back[..., None], feet[..., :2], new[..., :2])
                 s = np.flatnonzero(stall)
-                lxy = to_world(np.stack([sw.lx[s], sw.ly[s]], axis=-1), moved[s, None, :])
-                keep = sw.planned[s]
-                sw.lx[s] = np.where(keep, lxy[..., 0], sw.lx[s])
-                sw.ly[s] = np.where(keep, lxy[..., 1], sw.ly[s])
+                lxy = to_world(sw.lift_xy[s], moved[s, None, :])
+                sw.lift_xy[s] = np.where(sw.planned[s, :, None], lxy, sw.lift_xy[s])
                 self._twist[s] = 0.0
                 body[s], joints[s], ok[s] = self._solve(new[s], pose[s])
                 clipped |= stall
@@ -723,8 +722,7 @@ class GaitGenerator:
         sw.z0 = np.where(lifting, z, sw.z0)
         sw.z1 = np.where(lifting, z, sw.z1)
         sw.apex = np.where(lifting, h, sw.apex)
-        sw.lx = np.where(lifting, feet[..., 0], sw.lx)
-        sw.ly = np.where(lifting, feet[..., 1], sw.ly)
+        sw.lift_xy = np.where(lifting[..., None], feet[..., :2], sw.lift_xy)
         sw.k = np.where(lifting, 1.0, sw.k)
         sw.floor = np.where(lifting, z - MAX_TOUCHDOWN_DEPTH * h, sw.floor)
         self._stance = self._stance & ~lifting

@@ -77,10 +77,9 @@ class Swings:
     """Planned landing height: the ground under the touch-down point at lift-off."""
     apex: FloatArray
     """H of the lift profile: the apex is the step height above max(z₀, z₁)."""
-    lx: FloatArray
-    """Lift-off point x (a point of the ground: it moves with the ground each tick)."""
-    ly: FloatArray
-    """Lift-off point y."""
+    lift_xy: FloatArray
+    """``(N, 6, 2)`` the lift-off point (x, y): a point of the ground, it moves with the
+    ground each tick (:attr:`lx` and :attr:`ly` are views of it)."""
     k: FloatArray
     """Fraction of the step kept (1, or less when the foothold is blocked)."""
     floor: FloatArray
@@ -92,7 +91,19 @@ class Swings:
     def none(cls, n: int) -> Swings:
         """No leg of ``n`` robots in the air."""
         zero = np.zeros((n, 6))
-        return cls(np.zeros((n, 6), dtype=bool), *(zero.copy() for _ in range(8)))
+        z0, z1, apex, k, floor, vz_max = (zero.copy() for _ in range(6))
+        lift_xy = np.zeros((n, 6, 2))
+        return cls(np.zeros((n, 6), dtype=bool), z0, z1, apex, lift_xy, k, floor, vz_max)
+
+    @property
+    def lx(self) -> FloatArray:
+        """``(N, 6)`` lift-off x (a view of :attr:`lift_xy`)."""
+        return self.lift_xy[..., 0]
+
+    @property
+    def ly(self) -> FloatArray:
+        """``(N, 6)`` lift-off y (a view of :attr:`lift_xy`)."""
+        return self.lift_xy[..., 1]
 
     def rows(self, keep: NDArray[np.intp]) -> Swings:
         """The plans of the robots ``keep`` (indices), in that order."""
@@ -147,22 +158,25 @@ def swing_feet(
     (N, 6, 3) new feet, and (N, 6) the profile value s(u) reached.
     """
     s_new, lift_u = cycloid(u), lift(u, 1.0)
-    rest = 1.0 - s_prev
-    frac = np.where(s_prev < 1.0, (s_new - s_prev) / np.where(s_prev < 1.0, rest, 1.0), 1.0)
+    going = s_prev < 1.0  # (s reaches 1 only at the end of the swing)
+    frac = np.where(going, (s_new - s_prev) / np.where(going, 1.0 - s_prev, 1.0), 1.0)
     tx, ty = swing_target(swings, touchdown)
     x, y, z = feet[..., 0], feet[..., 1], feet[..., 2]
-    sx, sy = (tx - x) * frac, (ty - y) * frac
+    out = np.empty(feet.shape)
+    sx, sy = out[..., 0], out[..., 1]  # the horizontal step, then the new x and y
+    np.multiply(tx - x, frac, out=sx)
+    np.multiply(ty - y, frac, out=sy)
     norm = np.hypot(sx, sy)
     over = norm > cap_m
-    safe = np.where(over, norm, 1.0)
-    sx = np.where(over, sx * cap_m / safe, sx)
-    sy = np.where(over, sy * cap_m / safe, sy)
+    if np.count_nonzero(over):
+        safe = np.where(over, norm, 1.0)
+        sx[...] = np.where(over, sx * cap_m / safe, sx)
+        sy[...] = np.where(over, sy * cap_m / safe, sy)
+    sx += x
+    sy += y
     dz = swings.z0 + (swings.z1 - swings.z0) * s_new + swings.apex * lift_u - z
     dz_max = swings.vz_max * dt
-    out = np.empty(feet.shape)
-    out[..., 0] = x + sx
-    out[..., 1] = y + sy
-    out[..., 2] = z + np.minimum(np.maximum(dz, -dz_max), dz_max)
+    np.add(z, np.minimum(np.maximum(dz, -dz_max), dz_max), out=out[..., 2])
     return out, s_new
 
 

@@ -121,13 +121,23 @@ def rotate_points(R: FloatArray, points: FloatArray) -> FloatArray:
     order for any batch shape, so a robot's points get the same bits whether it is
     stepped alone or among many (a matrix product may take another summation order, with
     fused multiply-adds, for another batch shape)."""
-    return np.asarray((R[..., None, :, :] * points[..., None, :]).sum(axis=-1))
+    R = R[..., None, :, :]  # (..., 1, 3, 3): the same rotation for every point
+    return np.asarray(
+        R[..., 0] * points[..., 0, None]
+        + R[..., 1] * points[..., 1, None]
+        + R[..., 2] * points[..., 2, None]
+    )
 
 
 def unrotate_points(R: FloatArray, points: FloatArray) -> FloatArray:
     """``Rᵀ · p`` for every point (the inverse of :func:`rotate_points`), summed in the
     same fixed order."""
-    return np.asarray((points[..., :, :, None] * R[..., None, :, :]).sum(axis=-2))
+    R = R[..., None, :, :]  # x'_j = R_0j·x + R_1j·y + R_2j·z
+    return np.asarray(
+        R[..., 0, :] * points[..., 0, None]
+        + R[..., 1, :] * points[..., 1, None]
+        + R[..., 2, :] * points[..., 2, None]
+    )
 
 
 def pose_matrix(pose: ArrayLike) -> FloatArray:
