@@ -344,6 +344,7 @@ _STOPS = {
     "duration": "",
     "max_steps": " (cut short by SimConfig.max_steps)",
     "interrupted": " (interrupted)",
+    "error": " (stopped by an error)",
 }
 
 

@@ -34,3 +34,17 @@ class ScenarioError(HexakitError, ValueError):
 
 class OutputError(HexakitError, OSError):
     """An output path cannot be written: names the path and why (checked before the work)."""
+
+
+class BatchError(HexakitError):
+    """Runs of a batch failed; the others finished.
+
+    The message names each failed run (its index, scene, controller, time and error).
+    ``failures`` maps a failed run's index to its exception; ``logs`` holds every run's
+    log in order (a failed run's up to its last complete tick, ``stop_reason = "error"``,
+    or None when it failed before its first tick)."""
+
+    def __init__(self, message: str, failures: dict[int, BaseException], logs: list) -> None:  # type: ignore[type-arg]
+        super().__init__(message)
+        self.failures = failures
+        self.logs = logs

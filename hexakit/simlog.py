@@ -44,9 +44,11 @@ LOG_FORMAT = 3
 holds the body's height, roll and pitch from that contact; in format 2 they came from
 the gait's stance flags."""
 
-STOP_REASONS = ("goal", "duration", "max_steps", "interrupted")
+STOP_REASONS = ("goal", "duration", "max_steps", "interrupted", "error")
 """Why a run ended: the goal was reached, the duration ran out, the step cap
-(:attr:`~hexakit.sim.SimConfig.max_steps`) cut it, or it was interrupted (Ctrl-C)."""
+(:attr:`~hexakit.sim.SimConfig.max_steps`) cut it, it was interrupted (Ctrl-C), or it
+raised an error (its controller's output refused, say: the log's ``meta["error"]``
+says which)."""
 
 BLOCK_TICKS = 8192
 """Ticks per block when a statistic over a whole log is computed (bounds peak memory)."""

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import math
+from collections.abc import Callable
 
 import numpy as np
 import pytest
 
-from hexakit.errors import InputError, ScenarioError
+from hexakit.errors import BatchError, InputError, ScenarioError
+from hexakit.gait import MotionCommand
+from hexakit.iwa import Observation
 from hexakit.iwa.registry import make_controller
 from hexakit.sim import SimConfig, SimLog, Simulation, load, run_batch
 
@@ -73,3 +77,79 @@ def test_batch_input_errors() -> None:
     with pytest.raises(ScenarioError, match="no-such-scene"):
         run_batch(["no-such-scene"])
     assert run_batch([]) == []
+
+
+class Faulty:
+    """The IWA until ``after_s``, then ``output()`` as its decision (a controller with a
+    bug: no command, or a NaN in one)."""
+
+    name = "faulty"
+
+    def __init__(self, after_s: float, output: Callable[[], object]) -> None:
+        self.inner = make_controller("iwa", {}, "test")
+        self.after_s, self.output = after_s, output
+
+    @property
+    def params(self) -> object:
+        return self.inner.params
+
+    @property
+    def state(self) -> str:
+        return self.inner.state
+
+    def reset(self) -> None:
+        self.inner.reset()
+
+    def decide(self, obs: Observation) -> MotionCommand:
+        if obs.time_s >= self.after_s:
+            return self.output()  # type: ignore[return-value]
+        return self.inner.decide(obs)
+
+
+def nan_command() -> MotionCommand:
+    return MotionCommand(vx=math.nan)
+
+
+def test_a_run_that_fails_stops_and_the_others_finish() -> None:
+    """A controller returning None, another a NaN command, a third failing at its first
+    decision: each stops with its log up to its last tick and its error; the other runs
+    finish, each log its run alone; BatchError names the failed runs."""
+    config = SimConfig(max_steps=80)
+    scenes = ["front-right", "multi", "front-left", "low-bar", "front"]
+    brains = [
+        "iwa",
+        Faulty(0.3, lambda: None),
+        "bug2",
+        Faulty(0.5, nan_command),
+        Faulty(0.0, nan_command),
+    ]
+    with pytest.raises(BatchError) as caught:
+        run_batch(scenes, brains, config)
+    err = caught.value
+    assert sorted(err.failures) == [1, 3, 4]
+    assert isinstance(err.failures[3], InputError) and "finite" in str(err.failures[3])
+    text = str(err)
+    assert "3 of 5 runs failed, the other 2 finished" in text
+    assert "run 1 ('multi', controller 'faulty') at t = 0.30 s" in text
+    assert "decide() must return a MotionCommand, got NoneType" in text
+    logs = err.logs
+    assert logs[4] is None  # it failed in its first tick: nothing to log
+    for i, t_fail in ((1, 0.3), (3, 0.5)):
+        log = logs[i]
+        assert log is not None and log.stop_reason == "error"
+        assert log.t[-1] == pytest.approx(t_fail)  # every tick before the failing one
+        assert "MotionCommand" in log.meta["error"]
+    for i in (0, 2):  # the others: as if run alone
+        got = logs[i]
+        assert got is not None
+        want = Simulation(load(scenes[i]), make_controller(brains[i], {}, "test"), config).run()
+        assert_same_log(got, want)
+
+
+def test_a_run_alone_that_fails_keeps_its_log_and_raises() -> None:
+    sim = Simulation(load("front"), Faulty(0.25, nan_command), SimConfig(max_steps=60))
+    with pytest.raises(InputError, match=r"MotionCommand\.vx must be finite"):
+        sim.run()
+    log = sim.log()
+    assert log.stop_reason == "error" and log.t[-1] == pytest.approx(0.25)
+    assert log.meta["error"].startswith("InputError: MotionCommand.vx must be finite")

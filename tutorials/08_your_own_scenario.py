@@ -122,9 +122,10 @@ counts = (2, 4, 6)
 seeds = range(1)  # raise this for a real measurement (benchmarks/bench_iwa.py runs 200)
 rate: list[float] = []
 collisions: list[int] = []
+jobs = [(n, random_field(s, n_obstacles=n, length_m=3.0)) for n in counts for s in seeds]
+logs = run_batch([field for _, field in jobs])  # every field stepped together
 for n in counts:
-    fields = [random_field(s, n_obstacles=n, length_m=3.0) for s in seeds]
-    results = [metrics(log) for log in run_batch(fields)]  # the fields stepped together
+    results = [metrics(log) for (k, _), log in zip(jobs, logs, strict=True) if k == n]
     rate.append(float(np.mean([r["reached_goal"] for r in results])))
     collisions.append(sum(r["collisions"] for r in results))
     print(f"{n} obstacles: {rate[-1]:.0%} reached, collisions {collisions[-1]}")

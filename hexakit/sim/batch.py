@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexakit.control import PIDGains, advance_together
-from hexakit.errors import InputError
+from hexakit.errors import BatchError, InputError
 from hexakit.gait import GaitConfig, GaitGenerator, GaitOutput
 from hexakit.gait.footholds import BatchQuery
 from hexakit.geometry import HexapodGeometry, phantomx
@@ -64,6 +64,13 @@ def run_batch(
     number is computed as :meth:`Simulation.run` computes it, so each log equals the
     log of that run alone, wall time aside (tested).
 
+    A run whose controller or own stages raise (a controller that returns no
+    :class:`~hexakit.gait.MotionCommand`, or a NaN in one) stops there, as it would
+    alone; the others go on to their ends, and then :class:`~hexakit.errors.BatchError`
+    names every failed run and carries every log. (An error inside a stage stepped for
+    all the runs at once, the gait or the contact, cannot be laid at one run's door: it
+    is raised as it is.)
+
     Parameters
     ----------
     scenarios : sequence of Scenario, built-in names or file paths
@@ -94,6 +101,11 @@ def run_batch(
         ``config`` is not a :class:`SimConfig`.
     ScenarioError
         A scenario name or file that does not load.
+    BatchError
+        Some runs failed (the others finished): its ``logs`` are every run's, a failed
+        run's up to its last complete tick (``stop_reason = "error"``, the error in its
+        ``meta["error"]``) or None if it failed in its first tick; ``failures`` maps each
+        failed run's index to its exception.
 
     Examples
     --------
@@ -142,11 +154,28 @@ def run_batch(
             groups.setdefault(s.gait.config, _Group()).sims.append(s)
     for group in groups.values():
         group.gait = GaitGenerator.stacked([s.gait for s in group.sims])
+    failures: dict[int, BaseException] = {}
+    index = {id(s): i for i, s in enumerate(sims)}
+
+    def failed(s: Simulation, exc: Exception) -> None:  # the run stops, the others go on
+        s._fail(exc)
+        failures[index[id(s)]] = exc
+
     while groups:
         t0 = time.perf_counter()
         running = [s for g in groups.values() for s in g.sims]
         for s in running:
-            s._sense()
+            try:
+                s._sense()
+            except Exception as exc:
+                failed(s, exc)
+        if len(failures) and any(s.done for s in running):  # out before the gait steps
+            for key in list(groups):
+                if not groups[key].drop_finished():
+                    del groups[key]
+            running = [s for g in groups.values() for s in g.sims]
+            if not running:
+                break
         targets, clipped = [], []
         for g in groups.values():
             out = g.step(cfg.gait_dt_s)
@@ -167,14 +196,36 @@ def run_batch(
         lo, hi = band_of_points(plate_corners(robot), rests.z_m, rests.roll, rests.pitch, points)
         for i, (s, res) in enumerate(zip(running, results, strict=True)):
             rest = Rest(*(field[i] for field in rests))
-            s._after_joints(q[i], clipped[i], res, points[i], centres[i], rest, (lo[i], hi[i]))
+            try:
+                s._after_joints(q[i], clipped[i], res, points[i], centres[i], rest, (lo[i], hi[i]))
+            except Exception as exc:
+                failed(s, exc)
         share = (time.perf_counter() - t0) / len(running)
         for s in running:
             s._wall += share
         for key in list(groups):
             if not groups[key].drop_finished():
                 del groups[key]
+    if failures:
+        logs = [s.log() if s._cols.n else None for s in sims]
+        raise BatchError(_failure_message(sims, failures), failures, logs) from next(
+            iter(failures.values())
+        )
     return [s.log() for s in sims]
+
+
+def _failure_message(sims: list[Simulation], failures: dict[int, BaseException]) -> str:
+    """One line naming every failed run: index, scene, controller, time, error."""
+    parts = [
+        f"run {i} ({sims[i].scenario.name!r}, controller {sims[i].brain.name!r}) at "
+        f"t = {sims[i].time_s:.2f} s: {sims[i].error}"
+        for i in sorted(failures)
+    ]
+    rest = len(sims) - len(failures)
+    return (
+        f"run_batch: {len(failures)} of {len(sims)} runs failed, the other {rest} finished "
+        f"(every log is in BatchError.logs): " + "; ".join(parts)
+    )
 
 
 def _rest_all(sims: list[Simulation], points: FloatArray, centres: FloatArray) -> Rest:

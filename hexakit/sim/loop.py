@@ -258,6 +258,8 @@ class Simulation:
         self.reached_goal = False
         self.time_to_goal_s = math.nan
         self.stop_reason = "duration"
+        self.error: str | None = None
+        """What stopped the run when it failed (``"InputError: ..."``), else None."""
         self.last_tick: Tick | None = None
         """The record of the last tick stepped (None before the first)."""
         self._contacts_seen = 0
@@ -392,7 +394,13 @@ class Simulation:
         cfg = self.config
         if self.tick % cfg.sensor_every == 0:
             self.readings = self.sensors.distances(self.world, *self._beam_pose)
-            self.command = self.brain.decide(self._observe())
+            command = self.brain.decide(self._observe())
+            if not isinstance(command, MotionCommand):
+                raise InputError(
+                    f"controller {self.brain.name!r}: decide() must return a MotionCommand, "
+                    f"got {type(command).__name__} at t = {self.time_s:.2f} s"
+                )
+            self.command = command
             snapshot = getattr(self.brain, "map_snapshot", None)
             if snapshot is not None and self.time_s >= self._next_map_s - 1e-9:
                 self.maps.append(snapshot(self.time_s))
@@ -497,6 +505,12 @@ class Simulation:
         self.last_tick = tick
         return tick
 
+    def _fail(self, exc: BaseException) -> None:
+        """The run stops on ``exc``: done, ``stop_reason = "error"``, :attr:`error` set
+        (its log holds every tick completed before it)."""
+        self.done, self.stop_reason = True, "error"
+        self.error = f"{type(exc).__name__}: {exc}"
+
     def set_duration(self, duration_s: float) -> None:
         """Run for ``duration_s`` (s, at most one day) instead of the scenario's duration."""
         if not (
@@ -533,6 +547,9 @@ class Simulation:
             self.done, self.stop_reason = True, "interrupted"
             self.last_tick = self._ended()
             raise
+        except Exception as exc:  # the log keeps every tick completed, and says why
+            self._fail(exc)
+            raise
         if progress is not None:
             progress(self.time_s)
         return self.log()
@@ -552,6 +569,8 @@ class Simulation:
             "geometry": geometry_dict(self.geometry),
             "gains": gains_dict(self.gains),
         }
+        if self.error is not None:
+            meta["error"] = self.error  # what stopped it (stop_reason "error")
         normal: dict[str, Any] = json.loads(json.dumps(meta))  # as a saved log holds it
         return normal
 

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hexakit.sim import SimLog, Simulation, controller_for, metrics
+from hexakit.iwa import ModeEvent
+from hexakit.sim import SimLog, Simulation, controller_for, metrics, run_batch
 from hexakit.world import load_scenario, parse_scenario
 from hexakit.world.fields import random_field
 
@@ -25,16 +26,31 @@ IWAS = ("iwa-paper", "iwa")
 #: The tests that share :func:`run`'s runs go to one pytest-xdist worker (``--dist
 #: loadgroup`` in pyproject.toml), so each scene is simulated once per controller.
 SHARED_RUNS = pytest.mark.xdist_group("paper-scene-runs")
+DEAD_END = Path(__file__).parent / "dead_end.toml"
+#: Every (scene, controller) the shared tests ask :func:`run` for: stepped as one batch.
+SHARED = (
+    [(name, c) for c in IWAS for name in SCENES["iwa"]]
+    + [(DEAD_END, "iwa"), ("front", "bug2"), ("front", "dwa")]
+    + [("confined", c) for c in IWAS]
+)
 
 
 @functools.cache
-def run(name: str | Path, controller: str = "iwa") -> tuple[SimLog, list]:  # type: ignore[type-arg]
-    """Each scene is simulated once per controller and session (per worker: the tests
-    that call it are in :data:`SHARED_RUNS`); shared by the tests."""
-    sc = load_scenario(name)
-    c = controller_for(sc, controller)
-    log = Simulation(sc, c).run()
-    return log, list(getattr(c, "events", []))
+def _shared() -> dict[tuple[str | Path, str], tuple[SimLog, list[ModeEvent]]]:
+    """The shared runs, stepped together by :func:`run_batch` (each log is its run's alone:
+    tests/gait/test_batch.py and tests/sim), their mode changes read back from the logs."""
+    scenes = [load_scenario(name) for name, _ in SHARED]
+    logs = run_batch(scenes, [c for _, c in SHARED])
+    return {
+        key: (log, [ModeEvent(**e) for e in log.events])
+        for key, log in zip(SHARED, logs, strict=True)
+    }
+
+
+def run(name: str | Path, controller: str = "iwa") -> tuple[SimLog, list[ModeEvent]]:
+    """Each scene simulated once per controller and session (per worker: the tests that
+    call it are in :data:`SHARED_RUNS`); shared by the tests."""
+    return _shared()[(name, controller)]
 
 
 @SHARED_RUNS
@@ -93,33 +109,45 @@ def u_shape(depth_m: float, goal_behind_m: float, yaw_deg: float = 0.0) -> str:
 
 @SHARED_RUNS
 def test_a_dead_end_is_escaped() -> None:
-    log, _ = run(Path(__file__).parent / "dead_end.toml")
+    log, _ = run(DEAD_END)
     m = metrics(log)
     assert m["reached_goal"] and m["collisions"] == 0 and m["time_to_goal_s"] <= 120.0
 
 
-@pytest.mark.parametrize(("depth_m", "yaw_deg"), [(1.5, 0.0), (1.3, 25.0)])
-def test_a_u_deeper_than_the_sensor_range_is_escaped(depth_m: float, yaw_deg: float) -> None:
-    """The issue's failure: a U of 3 boxes opening toward the robot, deeper than the
-    1 m sensor range, the goal 1.2 m behind it. (The second is a shape not tuned on.)"""
-    sc = parse_scenario(u_shape(depth_m, 1.2, yaw_deg), "u")
-    c = controller_for(sc, "iwa")
-    m = metrics(Simulation(sc, c).run())
-    assert m["reached_goal"] and m["collisions"] == 0, (m, c.events[-5:])
-
-
+U_SHAPES = [(1.5, 0.0), (1.3, 25.0)]
 #: Seeds neither the old 50-field test (0-49), the benchmark (0-199) nor the
 #: development runs (1000-1039) used. (Six, one test each: the 200-field battery is
 #: `hexakit bench`'s, in the README; 7006-7009, reached too, were cut for the suite's time.)
 FIELD_SEEDS = range(7000, 7006)
+#: The U and random-field tests share one batch of their runs, on one worker.
+FIELD_RUNS = pytest.mark.xdist_group("field-runs")
 
 
+@functools.cache
+def _field_runs() -> dict[object, SimLog]:
+    """The iwa's runs of the U shapes and the random fields, stepped as one batch."""
+    keys: list[object] = [*U_SHAPES, *FIELD_SEEDS]
+    scenes = [parse_scenario(u_shape(d, 1.2, yaw), "u") for d, yaw in U_SHAPES]
+    scenes += [random_field(seed) for seed in FIELD_SEEDS]
+    return dict(zip(keys, run_batch(scenes, "iwa"), strict=True))
+
+
+@FIELD_RUNS
+@pytest.mark.parametrize(("depth_m", "yaw_deg"), U_SHAPES)
+def test_a_u_deeper_than_the_sensor_range_is_escaped(depth_m: float, yaw_deg: float) -> None:
+    """The issue's failure: a U of 3 boxes opening toward the robot, deeper than the
+    1 m sensor range, the goal 1.2 m behind it. (The second is a shape not tuned on.)"""
+    log = _field_runs()[(depth_m, yaw_deg)]
+    m = metrics(log)
+    assert m["reached_goal"] and m["collisions"] == 0, (m, log.events[-5:])
+
+
+@FIELD_RUNS
 @pytest.mark.parametrize("seed", FIELD_SEEDS)
 def test_random_fields(seed: int) -> None:
     """An unseen seeded field (5 boxes and circles, a free path guaranteed): reached, no
     collision."""
-    sc = random_field(seed)
-    m = metrics(Simulation(sc, controller_for(sc, "iwa")).run())
+    m = metrics(_field_runs()[seed])
     assert m["reached_goal"] and m["collisions"] == 0, m
 
 

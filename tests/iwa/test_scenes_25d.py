@@ -13,7 +13,7 @@ import functools
 import numpy as np
 import pytest
 
-from hexakit.sim import SimLog, Simulation, controller_for, load
+from hexakit.sim import SimLog, Simulation, controller_for, load, run_batch
 from hexakit.world import parse_scenario
 
 
@@ -24,18 +24,29 @@ def walk(scene: str, controller: str | None = None, **params: object) -> SimLog:
     return Simulation(sc, controller_for(sc, controller, params or None)).run()
 
 
+SCENES_25D = ["low-bar", "table", "ramp", "rough", "high-bar", "low-overhang"]
+#: The tests that share :func:`default_walk`'s batch go to one pytest-xdist worker.
+SHARED_WALKS = pytest.mark.xdist_group("25d-walks")
+
+
 @functools.cache
+def _walks() -> dict[str, SimLog]:
+    """Every 2.5D scene walked by its own controller, stepped as one batch (each log its
+    run's alone): once per session, shared by the tests."""
+    return dict(zip(SCENES_25D, run_batch(SCENES_25D), strict=True))
+
+
 def default_walk(scene: str) -> SimLog:
-    """A scene walked by its own controller: once per session, shared by the tests."""
-    sc = load(scene)
-    return Simulation(sc, controller_for(sc)).run()
+    """A scene walked by its own controller (from the shared batch)."""
+    return _walks()[scene]
 
 
 def postures(log: SimLog) -> list[str]:
     return [e["to_mode"] for e in log.events if e["cause"].startswith("B5")]
 
 
-@pytest.mark.parametrize("scene", ["low-bar", "table", "ramp", "rough", "high-bar", "low-overhang"])
+@SHARED_WALKS
+@pytest.mark.parametrize("scene", SCENES_25D)
 def test_the_25d_scenes_are_reached_without_a_collision(scene: str) -> None:
     log = walk(scene)
     m = log.metrics()
@@ -69,6 +80,7 @@ def test_without_reading_heights_the_table_is_hit() -> None:
     assert m["collisions"] > 0
 
 
+@SHARED_WALKS
 def test_the_ramp_is_climbed_to_its_plateau_the_body_pitched_with_it() -> None:
     log = walk("ramp")
     assert log.metrics()["reached_goal"]
@@ -124,6 +136,7 @@ def test_the_paper_rules_alone_walk_into_the_low_bar_they_cannot_see() -> None:
     assert Simulation(sc, controller_for(sc)).run().metrics()["collisions"] > 0
 
 
+@SHARED_WALKS
 def test_the_high_bar_is_gone_round_as_a_wall_of_its_footprint_would_be() -> None:
     """The side beams make a 9 cm bar a boundary like any other: the path round it is the
     path round a 0.3 m wall standing where it stands (the level sensors see the wall)."""

@@ -3,6 +3,7 @@ would hit below or above the planar sensors is (``blocking_view``); whole runs."
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -13,8 +14,8 @@ from hexakit.iwa.interface import Observation
 from hexakit.iwa.navigator import Navigator, blocking_view
 from hexakit.mapping.cones import SensorCone, update_from_readings
 from hexakit.mapping.grid import OccupancyGrid
-from hexakit.sim import Simulation, metrics
-from hexakit.world import load_scenario, parse_scenario
+from hexakit.sim import Simulation, metrics, run_batch
+from hexakit.world import Scenario, load_scenario, parse_scenario
 
 HERE = Path(__file__).parent
 GOAL = (3.0, 0.0, 0.25)
@@ -106,21 +107,36 @@ def test_without_height_beams_the_planar_readings_are_the_map_s() -> None:
 
 
 # ------------------------------------------------------------------ in the world
-def run(scenario: str) -> dict:
-    path = HERE / scenario
-    sc = parse_scenario(path.read_text(), str(path)) if path.exists() else load_scenario(scenario)
-    return metrics(Simulation(sc, Navigator()).run())
+RAMPS = ["ramp", "ramp_angled.toml"]
+MISSED = ["low_box.toml", "high-bar"]
+#: The tests of the navigator in the world share one batch of its runs, on one worker.
+WORLD_RUNS = pytest.mark.xdist_group("navigator-height-runs")
 
 
-@pytest.mark.parametrize("scene", ["ramp", "ramp_angled.toml"])
+@functools.cache
+def _runs() -> dict[str, dict]:  # type: ignore[type-arg]
+    """The navigator's runs of the ramps and of what the planar sensors miss, stepped
+    together (each log its run's alone), once per session."""
+
+    def scene(name: str) -> Scenario:
+        path = HERE / name
+        return parse_scenario(path.read_text(), str(path)) if path.exists() else load_scenario(name)
+
+    logs = run_batch([scene(name) for name in RAMPS + MISSED], "navigator")
+    return {name: metrics(log) for name, log in zip(RAMPS + MISSED, logs, strict=True)}
+
+
+@WORLD_RUNS
+@pytest.mark.parametrize("scene", RAMPS)
 def test_it_walks_up_a_ramp(scene: str) -> None:
-    m = run(scene)
+    m = _runs()[scene]
     assert m["reached_goal"] and m["collisions"] == 0 and m["time_to_goal_s"] < 45.0, m
 
 
-@pytest.mark.parametrize("scene", ["low_box.toml", "high-bar"])
+@WORLD_RUNS
+@pytest.mark.parametrize("scene", MISSED)
 def test_it_goes_round_what_the_planar_sensors_miss(scene: str) -> None:
-    m = run(scene)
+    m = _runs()[scene]
     assert m["reached_goal"] and m["collisions"] == 0, m
 
 

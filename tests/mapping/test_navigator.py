@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ from hexakit.iwa import IWAParams, Observation
 from hexakit.iwa.navigator import Navigator, NavigatorParams
 from hexakit.iwa.registry import make_controller
 from hexakit.mapping.cones import cones_from_mounts
-from hexakit.sim import Simulation, metrics
+from hexakit.sim import metrics, run_batch
 from hexakit.world import load_scenario, parse_scenario, robot_radius
 from hexakit.world.scenario import SensorOptions
 
@@ -160,18 +161,31 @@ def test_a_wall_ahead_cuts_the_plan_and_it_is_replanned_around() -> None:
 
 
 # ------------------------------------------------------------------ in the world
-def run(scenario_text: str | None, builtin: str | None = None) -> dict:
-    sc = load_scenario(builtin) if builtin else parse_scenario(scenario_text or "", "test")
-    return metrics(Simulation(sc, Navigator()).run())
+BUILTIN = ["front", "front-right", "front-left", "multi"]
+DEAD_ENDS = ["u_dead_end.toml", "v_trap.toml"]
+#: The tests of the navigator in the world share one batch of its runs, on one worker.
+WORLD_RUNS = pytest.mark.xdist_group("navigator-world-runs")
 
 
-@pytest.mark.parametrize("scene", ["front", "front-right", "front-left", "multi"])
+@functools.cache
+def _runs() -> dict[str, dict]:  # type: ignore[type-arg]
+    """The navigator's runs of the built-in scenes and the dead ends, stepped together
+    (each log its run's alone), once per session."""
+    scenes = [load_scenario(name) for name in BUILTIN]
+    scenes += [parse_scenario((HERE / name).read_text(), name) for name in DEAD_ENDS]
+    logs = run_batch(scenes, "navigator")
+    return {name: metrics(log) for name, log in zip(BUILTIN + DEAD_ENDS, logs, strict=True)}
+
+
+@WORLD_RUNS
+@pytest.mark.parametrize("scene", BUILTIN)
 def test_it_reaches_the_goal_of_the_built_in_scenes_without_touching(scene: str) -> None:
-    m = run(None, scene)
+    m = _runs()[scene]
     assert m["reached_goal"] and m["collisions"] == 0, m
 
 
-@pytest.mark.parametrize("scene", ["u_dead_end.toml", "v_trap.toml"])
+@WORLD_RUNS
+@pytest.mark.parametrize("scene", DEAD_ENDS)
 def test_it_escapes_dead_ends_deeper_than_its_sensors_see(scene: str) -> None:
-    m = run((HERE / scene).read_text())
+    m = _runs()[scene]
     assert m["reached_goal"] and m["collisions"] == 0, m
