@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -144,8 +143,8 @@ class BoxGrid:
     ray's, a group of points'), only those listed in the cells it covers. The answers are
     exact (closed boxes: a point on an edge is inside); only the work depends on the grid,
     so a question costs the same in a field of 10 boxes as in one of 1000 at the same
-    density near it. :func:`boxes_holding` and :func:`boxes_meeting` are the same answers
-    by testing every box (the reference).
+    density near it (the same answers as testing every box, tested against such a
+    reference in ``tests/world/oracles.py``).
 
     A coordinate's column is ``trunc(clip(x·(1/cell) + (1 − x0/cell), 0, n + 1))``, a
     non-decreasing function of x (every step is rounded the same way), so a point inside a
@@ -227,8 +226,8 @@ class BoxGrid:
 
     def holding(self, x: FloatArray, y: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """The pairs (point, box) with the point in the box (closed), for points ``x``,
-        ``y`` ``(n,)`` (m, world frame); sorted by point, then box. The same as
-        :func:`boxes_holding` (the reference)."""
+        ``y`` ``(n,)`` (m, world frame); sorted by point, then box: the boxes that hold
+        each point, of those listed in its cell."""
         if len(x) <= self.SMALL:
             return self._holding_loop(x, y)
         return self._holding_array(x, y)
@@ -278,7 +277,7 @@ class BoxGrid:
 
     def meeting(self, lo: tuple[float, float], hi: tuple[float, float]) -> NDArray[np.intp]:
         """The boxes (sorted indices) that meet the query box [lo, hi] (closed; (x, y) of
-        its lower and upper corners, m, world frame). The same as :func:`boxes_meeting`."""
+        its lower and upper corners, m, world frame)."""
         qx0, qy0 = lo
         qx1, qy1 = hi
         if not (qx0 <= self.x1 and qx1 >= self.x0 and qy0 <= self.y1 and qy1 >= self.y0):
@@ -290,7 +289,7 @@ class BoxGrid:
         r0 = int(min(max(qy0 * inv + self.off_y, 0.0), last_y))
         r1 = int(min(max(qy1 * inv + self.off_y, 0.0), last_y))
         if (c1 - c0 + 1) * (r1 - r0 + 1) > self.count:  # a big query: test every box
-            return boxes_meeting(self.bbox, lo, hi)
+            return _boxes_meeting(self.bbox, lo, hi)
         found: set[int] = set()
         cells, columns = self.cells, self.columns
         for row in range(r0, r1 + 1):
@@ -301,23 +300,12 @@ class BoxGrid:
         return np.array(sorted(found), dtype=np.intp)
 
 
-def boxes_holding(
-    bbox: FloatArray, x: FloatArray, y: FloatArray
-) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """The pairs (point, box) with the point in the box (closed), by testing every box:
-    the reference for :meth:`BoxGrid.holding`. ``bbox`` ``(k, 4)`` (x_lo, y_lo, x_hi,
-    y_hi), ``x``, ``y`` ``(n,)``, m, world frame; sorted by point, then box."""
-    px, py = x[:, None], y[:, None]
-    near = (px >= bbox[:, 0]) & (px <= bbox[:, 2]) & (py >= bbox[:, 1]) & (py <= bbox[:, 3])
-    p, o = np.nonzero(near)
-    return p.astype(np.intp), o.astype(np.intp)
-
-
-def boxes_meeting(
+def _boxes_meeting(
     bbox: FloatArray, lo: tuple[float, float], hi: tuple[float, float]
 ) -> NDArray[np.intp]:
     """The boxes (sorted indices into ``bbox`` ``(k, 4)``) that meet the query box
-    [lo, hi] (closed), by testing every box: the reference for :meth:`BoxGrid.meeting`."""
+    [lo, hi] (closed), by testing every box: :meth:`BoxGrid.meeting` of a query box
+    covering more cells than there are boxes."""
     meet = (
         (bbox[:, 0] <= hi[0])
         & (bbox[:, 2] >= lo[0])
@@ -338,9 +326,8 @@ class Prisms:
     costs no more than one of ten, at the same density around the robot. Metres, world
     frame; footprints are closed (a point on an outline is inside).
 
-    :meth:`containing_reference` and :meth:`ray_spans_reference` are the same questions
-    answered by testing every obstacle's bounding box (the definition; the tests prove
-    the indexed answers equal to them).
+    The tests prove the indexed answers equal to those of testing every obstacle's
+    bounding box (the definition: ``tests/world/oracles.py``).
 
     Parameters
     ----------
@@ -348,10 +335,6 @@ class Prisms:
     labels : sequence of int, optional
         What to call each obstacle in answers (default: its position, 0, 1, …).
     """
-
-    CHUNK = 4096
-    """Points (or rays) the reference handles per block, so its (points × obstacles) masks
-    stay small."""
 
     def __init__(self, obstacles: tuple[Obstacle, ...], labels: tuple[int, ...] | None = None):
         self.obstacles = tuple(obstacles)
@@ -401,27 +384,12 @@ class Prisms:
         ``x`` and ``y`` are flat ``(n,)`` float arrays (m, world frame); returns two index
         arrays of equal length, sorted by point then obstacle: positions into ``x`` and
         into the obstacles (not labels). Only the obstacles whose bounding box holds the
-        point (found by the grid) are tested; the answer is :meth:`containing_reference`'s.
+        point (found by the grid) are tested: the answer is that of testing every one.
         """
         p, o = self.grid.holding(x, y)
         if len(p) == 0:
             return p, o
         return self._holding(p, o, x[p], y[p])
-
-    def containing_reference(
-        self, x: FloatArray, y: FloatArray
-    ) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-        """:meth:`containing` by testing every obstacle's bounding box (the reference)."""
-        pts_out, obs_out = [], []
-        for s in range(0, len(x), self.CHUNK):
-            px, py = x[s : s + self.CHUNK], y[s : s + self.CHUNK]
-            p, o = boxes_holding(self.bbox, px, py)
-            p, o = self._holding(p, o, px[p], py[p])
-            pts_out.append(p + s)
-            obs_out.append(o)
-        if not pts_out:
-            return np.zeros(0, np.intp), np.zeros(0, np.intp)
-        return np.concatenate(pts_out), np.concatenate(obs_out)
 
     def _holding(
         self, p: NDArray[np.intp], o: NDArray[np.intp], qx: FloatArray, qy: FloatArray
@@ -458,7 +426,7 @@ class Prisms:
 
         The rays of one reading start near the robot and are short, so the grid first
         picks the obstacles that meet the box around all of them, and only those are
-        tested against each ray; the answer is :meth:`ray_spans_reference`'s.
+        tested against each ray: the answer is that of testing every one.
         """
         end = origin + direction * length[:, None]
         lo, hi = np.minimum(origin, end), np.maximum(origin, end)
@@ -479,36 +447,6 @@ class Prisms:
         )
         r, j = np.nonzero(meet)
         return self._spans(r, near.take(j), origin, direction, length)
-
-    def ray_spans_reference(
-        self, origin: FloatArray, direction: FloatArray, length: FloatArray
-    ) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
-        """:meth:`ray_spans` by testing every obstacle's bounding box (the reference)."""
-        out: list[tuple[Any, Any, Any, Any]] = []
-        for s in range(0, len(origin), self.CHUNK):
-            sl = slice(s, s + self.CHUNK)
-            o, d, L = origin[sl], direction[sl], length[sl]
-            end = o + d * L[:, None]
-            lo, hi = np.minimum(o, end), np.maximum(o, end)
-            b = self.bbox
-            near = (
-                (lo[:, None, 0] <= b[:, 2])
-                & (hi[:, None, 0] >= b[:, 0])
-                & (lo[:, None, 1] <= b[:, 3])
-                & (hi[:, None, 1] >= b[:, 1])
-            )
-            r, k = np.nonzero(near)
-            r, k, t_in, t_out = self._spans(r, k, o, d, L)
-            out.append((r + s, k, t_in, t_out))
-        if not out:
-            empty = np.zeros(0)
-            return np.zeros(0, np.intp), np.zeros(0, np.intp), empty, empty
-        return (
-            np.concatenate([q[0] for q in out]),
-            np.concatenate([q[1] for q in out]),
-            np.concatenate([q[2] for q in out]),
-            np.concatenate([q[3] for q in out]),
-        )
 
     def _spans(
         self,

@@ -475,7 +475,7 @@ class World:
         the last answer (the robot moves millimetres per tick), then four times as far,
         and so on up to ``max_distance``. The nearest shape within a smaller radius is
         the nearest of all, so the answer is exactly that of one search to
-        ``max_distance`` (:meth:`clearance_reference`).
+        ``max_distance`` (tested against that search).
         """
         reach = max_distance + self.radius  # from the circle's centre
         position, query = self.body.position, self.space.point_query_nearest
@@ -492,12 +492,6 @@ class World:
             return math.inf
         self._clearance_search_m = max(float(hit.distance), 0.0) + CLEARANCE_FIRST_M
         return float(hit.distance) - self.radius
-
-    def clearance_reference(self, max_distance: float = 5.0) -> float:
-        """:meth:`clearance` by one pymunk search to ``max_distance`` (m): the definition."""
-        reach = max_distance + self.radius
-        hit = self.space.point_query_nearest(self.body.position, reach, _BLOCKING_FILTER)
-        return math.inf if hit is None else float(hit.distance) - self.radius
 
     def raycast(
         self, start: tuple[float, float, float], bearing: float, tilt: float, length: float

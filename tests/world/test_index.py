@@ -4,7 +4,8 @@ polygons (with their z-ranges) and random points and rays, on and off the outlin
 
 - :class:`~hexakit.world.obstacles.BoxGrid` (both lookups: one point at a time, and numpy
   over many) against :func:`boxes_holding` / :func:`boxes_meeting`, whatever the cell size;
-- :meth:`Prisms.containing` / :meth:`Prisms.ray_spans` against their ``_reference``;
+- :meth:`Prisms.containing` / :meth:`Prisms.ray_spans` against the references of
+  ``tests/world/oracles.py``;
 - the world's questions (ground height, footholds, 3D rays) against a world whose prisms
   answer by brute force, and :meth:`World.clearance` against one pymunk search to the
   full distance.
@@ -20,7 +21,9 @@ from hypothesis import strategies as st
 
 from hexakit.geometry import phantomx
 from hexakit.world import Arena, Box, Circle, Polygon, World
-from hexakit.world.obstacles import BoxGrid, Obstacle, Prisms, boxes_holding, boxes_meeting
+from hexakit.world.obstacles import BoxGrid, Obstacle, Prisms
+from tests.world import oracles
+from tests.world.oracles import boxes_holding, boxes_meeting
 
 ROBOT = phantomx()
 SPAN = 6.0  # m: the fields lie within ±SPAN
@@ -125,7 +128,7 @@ def test_containing_equals_the_reference(data: st.DataObject, field: tuple[Obsta
     prisms = Prisms(field)
     pts = probe_points(data.draw, field, 100)  # both lookups: a few points, and many
     x, y = pts[:, 0].copy(), pts[:, 1].copy()
-    got, want = prisms.containing(x, y), prisms.containing_reference(x, y)
+    got, want = prisms.containing(x, y), oracles.containing(prisms, x, y)
     np.testing.assert_array_equal(got[0], want[0])
     np.testing.assert_array_equal(got[1], want[1])
 
@@ -156,7 +159,7 @@ def test_ray_spans_equal_the_reference(
     prisms = Prisms(field)
     origin, direction, length = ray_arrays(field, drawn, data)
     got = prisms.ray_spans(origin, direction, length)
-    want = prisms.ray_spans_reference(origin, direction, length)
+    want = oracles.ray_spans(prisms, origin, direction, length)
     for g, w in zip(got, want, strict=True):
         np.testing.assert_array_equal(g, w)
 
@@ -165,8 +168,7 @@ def test_ray_spans_equal_the_reference(
 def brute_force(world: World) -> World:
     """The world, its prisms answering by testing every obstacle (the references)."""
     for prisms in (world._prisms, world._ray_prisms):
-        prisms.containing = prisms.containing_reference  # type: ignore[method-assign]
-        prisms.ray_spans = prisms.ray_spans_reference  # type: ignore[method-assign]
+        oracles.brute_force(prisms)
     return world
 
 
@@ -212,5 +214,5 @@ def test_clearance_equals_one_search_to_the_full_distance(
     for x, y, z_low in moves:  # jumps about: the search's starting hint is often wrong
         world.body.position = (x, y)
         world.set_robot_band(z_low, z_low + 0.1)
-        assert world.clearance(max_distance) == world.clearance_reference(max_distance)
-        assert world.clearance() == world.clearance_reference()
+        assert world.clearance(max_distance) == oracles.clearance(world, max_distance)
+        assert world.clearance() == oracles.clearance(world)

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from hexakit.geometry import phantomx
 from hexakit.world import Arena, Box, Circle, FlatGround, Heightmap, Polygon, Ramp, Rough, World
-from hexakit.world.obstacles import Obstacle, Prisms, boxes_holding
+from hexakit.world.obstacles import Obstacle, Prisms
 from hexakit.world.sensors import (
     ProximitySensors,
     body_rays,
@@ -23,6 +23,7 @@ from hexakit.world.sensors import (
 )
 from hexakit.world.terrain import Terrain
 from hexakit.world.world import STANDABLE_MAX_M
+from tests.world.oracles import boxes_holding, containing
 from tests.world.test_index import fields, probe_points, ray_arrays, rays
 
 ROBOT = phantomx()
@@ -71,7 +72,7 @@ def _ground_by_definition(world: World, x: np.ndarray, y: np.ndarray) -> np.ndar
     obstacle (the docstring of :meth:`World.ground_height`)."""
     z = np.array(world.terrain.height_at(x, y), dtype=np.float64).reshape(-1)
     p = world._prisms
-    pts, obs = p.containing_reference(x, y)
+    pts, obs = containing(p, x, y)
     ok = (p.z_min[obs] <= z[pts]) & (p.top[obs] - z[pts] <= STANDABLE_MAX_M)
     np.maximum.at(z, pts[ok], p.top[obs[ok]])
     return z

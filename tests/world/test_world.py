@@ -9,6 +9,7 @@ import pytest
 from hexakit.geometry import phantomx
 from hexakit.world import ARENA_WALL, Arena, Box, Circle, Polygon, World, robot_radius
 from hexakit.world.obstacles import distance_to, is_convex
+from tests.world import oracles
 
 ROBOT = phantomx()
 
@@ -61,13 +62,13 @@ def test_clearance_searches_wider_until_it_finds_the_nearest() -> None:
     search to the full distance, far or near, after a jump, or nothing within reach."""
     far = Circle(4.0, 0.0, 0.2, 0.3)
     world = World(ROBOT, (far, Box(0.0, 1.2, 0.4, 0.4, 0.0, 0.3)))
-    assert world.clearance() == world.clearance_reference()  # the box, 1 m off
+    assert world.clearance() == oracles.clearance(world)  # the box, 1 m off
     world.body.position = (5.0, -3.0)  # the circle is now the nearest, about 3 m away
     assert world.clearance() == pytest.approx(math.hypot(1.0, 3.0) - 0.2 - world.radius)
-    assert world.clearance() == world.clearance_reference()
-    assert world.clearance(max_distance=1.0) == math.inf == world.clearance_reference(1.0)
+    assert world.clearance() == oracles.clearance(world)
+    assert world.clearance(max_distance=1.0) == math.inf == oracles.clearance(world, 1.0)
     world.body.position = (0.0, 0.0)
-    assert world.clearance() == world.clearance_reference()
+    assert world.clearance() == oracles.clearance(world)
     world.set_robot_band(0.31, 0.4)  # both pass under the body now: nothing to hit
     assert world.clearance() == math.inf
 
