@@ -14,7 +14,7 @@ from hexakit.errors import BatchError, InputError, ScenarioError
 from hexakit.gait import MotionCommand
 from hexakit.iwa import Observation
 from hexakit.iwa.registry import make_controller
-from hexakit.sim import SimConfig, SimLog, Simulation, load, run_batch
+from hexakit.sim import SimConfig, SimLog, Simulation, controller_for, load, run_batch
 
 
 def assert_same_log(got: SimLog, want: SimLog) -> None:
@@ -153,3 +153,35 @@ def test_a_run_alone_that_fails_keeps_its_log_and_raises() -> None:
     log = sim.log()
     assert log.stop_reason == "error" and log.t[-1] == pytest.approx(0.25)
     assert log.meta["error"].startswith("InputError: MotionCommand.vx must be finite")
+
+
+def test_a_mixed_batch_of_24_runs_is_each_run_alone() -> None:
+    """Issue 21's test: 24 runs of every built-in scene, random fields, a heightmap and
+    rough ground under obstacles, noisy sensors, all six controllers and four durations
+    (runs drop out at different ticks), stepped together: every log as if run alone."""
+    from hexakit.iwa.registry import CONTROLLERS
+    from hexakit.world import BUILTIN_SCENARIOS, Heightmap, Rough
+    from hexakit.world.fields import random_field
+
+    rng = np.random.default_rng(21)
+    heights = tuple(tuple(row) for row in rng.uniform(0.0, 0.02, (30, 60)).round(4).tolist())
+    scenes = [load(name) for name in BUILTIN_SCENARIOS]
+    scenes += [random_field(seed) for seed in (2100, 2101, 2102, 2103, 2104, 2105)]
+    scenes += [
+        dataclasses.replace(random_field(2106), terrain=Heightmap(0.1, (-1.0, -1.5), heights)),
+        dataclasses.replace(random_field(2107), terrain=Rough(0.015, 0.4, 7)),
+        dataclasses.replace(
+            load("multi"), sensors=dataclasses.replace(load("multi").sensors, noise_std_m=0.02)
+        ),
+    ]
+    scenes += [random_field(seed) for seed in (2108, 2109, 2110, 2111)]
+    durations = (0.6, 1.2, 2.0, 30.0)
+    scenes = [dataclasses.replace(sc, duration_s=durations[i % 4]) for i, sc in enumerate(scenes)]
+    names = list(CONTROLLERS)
+    controllers = [names[i % len(names)] for i in range(len(scenes))]
+    assert len(scenes) >= 20 and set(controllers) == set(CONTROLLERS)
+    config = SimConfig(max_steps=160)
+    logs = run_batch(scenes, controllers, config)
+    assert {log.stop_reason for log in logs} == {"duration", "max_steps"}
+    for sc, name, log in zip(scenes, controllers, logs, strict=True):
+        assert_same_log(log, Simulation(sc, controller_for(sc, name), config).run())
