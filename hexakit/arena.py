@@ -1,9 +1,11 @@
 """The controller arena: every controller on the same seeded fields, one table.
 
 ``hexakit bench`` builds a list of :class:`Task` (a controller, its parameter
-overrides, a field), runs each task on any ``concurrent.futures`` executor (a process
-pool on this machine, or a Dask cluster's ``Client(...).get_executor()``: the same code
-for both), appends one row per finished run to ``runs.csv`` and writes the summary::
+overrides, a field), runs the tasks in batches of :data:`BATCH_RUNS` on any
+``concurrent.futures`` executor (a process pool on this machine, or a Dask cluster's
+``Client(...).get_executor()``: the same code for both; each batch stepped together by
+:func:`hexakit.sim.run_batch`, each run as it is alone), appends one row per finished
+run to ``runs.csv`` and writes the summary::
 
     tasks = make_tasks(["iwa", "go-to-goal"], fields=20, seed=0)
     rows = run_arena(tasks, out_dir, jobs=2)        # or executor=client.get_executor()
@@ -12,8 +14,8 @@ for both), appends one row per finished run to ``runs.csv`` and writes the summa
 A field is ``random:SEED`` (:func:`hexakit.world.fields.random_field`) or a scenario
 file. Runs are deterministic, so the same tasks give the same rows (wall time aside)
 whatever the executor and the number of jobs. Each row is appended to ``runs.csv`` in
-one ``write`` on a file opened for appending, as its run finishes, so a killed sweep
-loses at most the runs in flight, and ``resume`` skips the tasks already there.
+one ``write`` on a file opened for appending, as its batch finishes, so a killed sweep
+loses at most the batches in flight, and ``resume`` skips the tasks already there.
 """
 
 from __future__ import annotations
@@ -53,6 +55,11 @@ COLUMNS = (
     "wall_time_s",
 )
 """The columns of ``runs.csv``, one row per run (metres, seconds; empty: none)."""
+
+BATCH_RUNS = 16
+"""How many tasks a worker steps together at most (:func:`run_tasks`): the batch runner's
+gain per robot is most of its gain at 16 (benchmarks/bench_batch.py), and smaller
+batches keep both workers busy to the end and lose less to a kill."""
 
 OUTPUT_FILES = ("runs.csv", "summary.md", "summary.png", "sweep.png")
 """What ``hexakit bench`` writes in its ``--out`` folder."""
@@ -207,7 +214,8 @@ def _num(v: float | None) -> str:
 
 
 def run_task(task: Task) -> dict[str, str]:
-    """Run one task to its end; its ``runs.csv`` row (every value as text)."""
+    """Run one task to its end (:meth:`~hexakit.sim.Simulation.run`); its ``runs.csv``
+    row (every value as text)."""
     from hexakit.sim import Simulation, controller_for
     from hexakit.simlog import metrics
 
@@ -215,7 +223,30 @@ def run_task(task: Task) -> dict[str, str]:
     controller = controller_for(sc, task.controller, dict(task.params), "--sweep")
     t0 = time.perf_counter()
     m = metrics(Simulation(sc, controller).run())
-    wall = time.perf_counter() - t0
+    return _row(task, m, shortest, time.perf_counter() - t0)
+
+
+def run_tasks(tasks: Sequence[Task]) -> list[dict[str, str]]:
+    """Run ``tasks`` stepped together (:func:`~hexakit.sim.run_batch`: each run's log is
+    its run's alone, so each row is :func:`run_task`'s but for the wall time, here the
+    run's share of the batch's); their rows, in order."""
+    from hexakit.sim import controller_for, run_batch
+    from hexakit.simlog import metrics
+
+    fields = [_field(t.field) for t in tasks]
+    controllers = [
+        controller_for(sc, t.controller, dict(t.params), "--sweep")
+        for t, (sc, _) in zip(tasks, fields, strict=True)
+    ]
+    logs = run_batch([sc for sc, _ in fields], controllers)
+    return [
+        _row(t, metrics(log), shortest, log.wall_time_s)
+        for t, (_, shortest), log in zip(tasks, fields, logs, strict=True)
+    ]
+
+
+def _row(task: Task, m: dict[str, Any], shortest: float, wall: float) -> dict[str, str]:
+    """The ``runs.csv`` row of ``task`` from its run's metrics ``m``."""
     reached = bool(m["reached_goal"])
     ratio = m["path_length_m"] / shortest if reached and math.isfinite(shortest) else None
     return {
@@ -298,6 +329,7 @@ def run_arena(
     executor: cf.Executor | None = None,
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    batch: int = BATCH_RUNS,
 ) -> list[dict[str, str]]:
     """Run ``tasks`` (those not in ``out_dir/runs.csv`` already, with ``resume``) and
     return the rows of ``tasks``, sorted by task.
@@ -307,8 +339,14 @@ def run_arena(
     every row already in ``runs.csv`` (those of other tasks too: another controller's,
     another field's) and runs only the missing tasks; without it an existing
     ``runs.csv`` is replaced. The rows returned are those of ``tasks`` (what the summary
-    describes). ``progress(done, total)`` is called per run.
+    describes). ``progress(done, total)`` is called per batch.
+
+    The tasks go to the workers in batches of at most ``batch`` (:func:`run_tasks`; 1:
+    each task alone, :func:`run_task`), as many batches as workers or a multiple of it,
+    of equal sizes (to one task), so that every worker has the same share.
     """
+    if not (isinstance(batch, int) and not isinstance(batch, bool) and batch >= 1):
+        raise InputError(f"run_arena: batch must be a whole number >= 1, got {batch!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     runs_path = out / "runs.csv"
@@ -332,15 +370,22 @@ def run_arena(
     pool: cf.Executor = (
         executor if executor is not None else cf.ProcessPoolExecutor(jobs or os.cpu_count() or 1)
     )
-    futures: list[cf.Future[dict[str, str]]] = []
+    # As many batches as there are workers, or a multiple: each worker gets the same share.
+    workers = jobs or os.cpu_count() or 1
+    count = workers * math.ceil(len(todo) / (workers * batch)) if todo else 0
+    size = max(1, math.ceil(len(todo) / count)) if count else 1
+    chunks = [todo[i : i + size] for i in range(0, len(todo), size)]
+    futures: list[cf.Future[list[dict[str, str]]]] = []
     try:
-        futures = [pool.submit(run_task, t) for t in todo]
+        futures = [
+            pool.submit(run_tasks, c) if size > 1 else pool.submit(_alone, c) for c in chunks
+        ]
         if progress is not None:
             progress(len(rows), total)
         for fut in cf.as_completed(futures):
-            row = fut.result()
-            sink.append(row)
-            rows.append(row)
+            for row in fut.result():
+                sink.append(row)
+                rows.append(row)
             if progress is not None:
                 progress(len(rows), total)
     except BaseException:
@@ -352,6 +397,11 @@ def run_arena(
         if own:
             pool.shutdown(wait=True, cancel_futures=True)
     return sorted(rows, key=lambda r: r["task_id"])
+
+
+def _alone(tasks: Sequence[Task]) -> list[dict[str, str]]:
+    """:func:`run_task` of each of ``tasks`` (a batch of one: the loop alone is faster)."""
+    return [run_task(t) for t in tasks]
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:

@@ -579,7 +579,13 @@ def _bench(args: argparse.Namespace) -> str:
         t0 = time.perf_counter()
         try:
             rows = arena.run_arena(
-                tasks, out, jobs=args.jobs, executor=executor, resume=args.resume, progress=progress
+                tasks,
+                out,
+                jobs=args.jobs,
+                executor=executor,
+                resume=args.resume,
+                progress=progress,
+                batch=arena.BATCH_RUNS if args.batch is None else args.batch,
             )
         except KeyboardInterrupt:
             kept = len(arena.read_runs(out / "runs.csv"))
@@ -920,6 +926,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=_whole("--jobs", minimum=1, maximum=1024),
         default=None,
         help="local worker processes (default: the number of cores)",
+    )
+    p_bench.add_argument(
+        "--batch",
+        type=_whole("--batch", minimum=1, maximum=4096),
+        default=None,
+        help="runs a worker steps together (default: 16; 1: each run alone)",
     )
     p_bench.add_argument(
         "--scheduler", default=None, help="address of a running Dask scheduler (tcp://host:port)"

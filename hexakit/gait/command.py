@@ -84,15 +84,11 @@ class MotionCommand:
     step_height: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("vx", "vy", "wz", "height", "roll", "pitch", "yaw"):
-            value = getattr(self, name)
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                raise InputError(f"MotionCommand.{name} must be a number, got {value!r}") from None
-            if not math.isfinite(value):
-                raise InputError(f"MotionCommand.{name} must be finite, got {value!r}")
-            object.__setattr__(self, name, value)
+        values = (self.vx, self.vy, self.wz, self.height, self.roll, self.pitch, self.yaw)
+        # (Floats whose sum is finite are each finite: a controller's command, every
+        # decision, is checked without a loop; anything else is checked one by one.)
+        if not (all(type(v) is float for v in values) and math.isfinite(sum(values))):
+            self._check_numbers()
         h = self.step_height
         if h is not None:
             ok = isinstance(h, int | float) and not isinstance(h, bool) and math.isfinite(h)
@@ -102,6 +98,18 @@ class MotionCommand:
                     f"<= {MAX_STEP_HEIGHT_M}, got {h!r}"
                 )
             object.__setattr__(self, "step_height", float(h))
+
+    def _check_numbers(self) -> None:
+        """Each of the seven values a finite number (made a float), or InputError."""
+        for name in ("vx", "vy", "wz", "height", "roll", "pitch", "yaw"):
+            value = getattr(self, name)
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise InputError(f"MotionCommand.{name} must be a number, got {value!r}") from None
+            if not math.isfinite(value):
+                raise InputError(f"MotionCommand.{name} must be finite, got {value!r}")
+            object.__setattr__(self, name, value)
 
     def __repr__(self) -> str:
         """The fields, with ``step_height`` only when one is set."""

@@ -141,8 +141,24 @@ class Observation:
     sensors: tuple[SensorInfo, ...] = ()
 
     def reading(self, name: str) -> float:
-        """The distance (m) of the sensor called ``name``."""
-        return float(self.distances[self.sensor_names.index(name)])
+        """The distance (m) of the sensor called ``name`` (ValueError: no such sensor)."""
+        try:
+            return self._by_name[name]
+        except KeyError:
+            raise ValueError(
+                f"Observation.reading: no sensor called {name!r}; the sensors are "
+                f"{', '.join(self.sensor_names)}"
+            ) from None
+
+    @functools.cached_property
+    def _by_name(self) -> dict[str, float]:
+        """Each sensor's distance by its name (the first of a name), made once: a
+        controller reads seven or so each decision."""
+        by_name: dict[str, float] = {}
+        values = np.asarray(self.distances, dtype=np.float64).tolist()
+        for name, d in zip(self.sensor_names, values, strict=False):
+            by_name.setdefault(name, d)
+        return by_name
 
     def sensor_geometry(self) -> tuple[SensorInfo, ...]:
         """Every sensor's geometry, in the order of ``sensor_names``.

@@ -77,10 +77,11 @@ def test_rows_are_the_same_on_one_or_two_processes_and_resume_skips(
     tmp_path: Path, scenes: list[str]
 ) -> None:
     tasks = arena.make_tasks(["iwa", "go-to-goal"], fields=0, scenes=scenes)
-    one = arena.run_arena(tasks, tmp_path / "one", jobs=1)
-    two = arena.run_arena(tasks, tmp_path / "two", jobs=2)
+    one = arena.run_arena(tasks, tmp_path / "one", jobs=1)  # one batch of 6
+    two = arena.run_arena(tasks, tmp_path / "two", jobs=2)  # two of 3
+    alone = arena.run_arena(tasks, tmp_path / "alone", jobs=2, batch=1)  # each run alone
     assert len(one) == len(tasks) == 6
-    assert results(one) == results(two)
+    assert results(one) == results(two) == results(alone)
     assert results(arena.read_runs(tmp_path / "two" / "runs.csv")) == results(two)
     reached = {r["field"]: r["reached"] for r in one if r["controller"] == "iwa"}
     assert reached[scenes[0]] == "1" and reached[scenes[1]] == "0"
@@ -185,3 +186,10 @@ def test_bench_scheduler_sends_the_tasks_to_a_dask_cluster(
         assert main(argv) == 0
     assert "the Dask cluster at tcp://" in capsys.readouterr().out
     assert results(arena.read_runs(tmp_path / "d" / "runs.csv")) == results(local)
+
+
+def test_a_bad_batch_size_is_refused(tmp_path: Path) -> None:
+    tasks = arena.make_tasks(["iwa"], fields=1)
+    for bad in (0, -2, 1.5, True):
+        with pytest.raises(InputError, match="batch must be a whole number >= 1"):
+            arena.run_arena(tasks, tmp_path, batch=bad)  # type: ignore[arg-type]

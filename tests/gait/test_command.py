@@ -94,3 +94,39 @@ def test_planar_rotate_one_angle_equals_many(point: list[float], angles: list[fl
     for k, theta in enumerate(angles):
         np.testing.assert_array_equal(rotate(point, theta), many[k])
         np.testing.assert_array_equal(rotate(point, np.float64(theta)), many[k])
+
+
+_VALUE = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(-1e308, 1e308).map(np.float64),
+    st.integers(-3, 3),
+    st.booleans(),
+    st.just("0.5"),
+    st.none(),
+)
+
+
+@given(st.lists(_VALUE, min_size=7, max_size=7))
+def test_a_command_is_refused_exactly_when_a_value_is_not_a_finite_number(values: list) -> None:  # type: ignore[type-arg]
+    """The check without a loop (floats whose sum is finite) and the one by one agree:
+    refused when one value is not a number or not finite (the first such named), else
+    every value kept as a float, whatever the values' sum (one near 1e308 overflows it)."""
+    names = ("vx", "vy", "wz", "height", "roll", "pitch", "yaw")
+    bad = None
+    for name, v in zip(names, values, strict=True):
+        try:
+            f = float(v)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            bad = f"MotionCommand.{name} must be a number"
+            break
+        if not math.isfinite(f):
+            bad = f"MotionCommand.{name} must be finite"
+            break
+    kwargs = dict(zip(names, values, strict=True))
+    if bad is not None:
+        with pytest.raises(InputError, match=bad.replace(".", r"\.")):
+            MotionCommand(**kwargs)
+    else:
+        cmd = MotionCommand(**kwargs)
+        for name, v in kwargs.items():
+            assert type(getattr(cmd, name)) is float and getattr(cmd, name) == float(v)

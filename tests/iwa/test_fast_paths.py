@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -129,3 +130,21 @@ def test_blocking_sides_on_floats_is_what_it_was(data) -> None:
     want = _blocking_sides_reference(d, LAYOUT)
     assert np.array_equal(blocking_sides(d, LAYOUT), want)
     assert np.array_equal(np.array(blocking_readings(d.tolist(), LAYOUT)), want)
+
+
+@given(
+    st.lists(st.sampled_from(["front", "R1", "R2", "L1", "rear"]), min_size=1, max_size=8),
+    st.data(),
+)
+def test_a_reading_by_name_is_the_first_sensor_of_that_name(
+    names: list, data: st.DataObject
+) -> None:  # type: ignore[type-arg]
+    """Observation.reading (a name → distance table made once) answers what indexing the
+    names gives: the first sensor of the name; a name not there is a ValueError naming
+    the sensors."""
+    d = np.array(data.draw(st.lists(FINITE, min_size=len(names), max_size=len(names))))
+    obs = Observation(0.0, d, tuple(names), (0.0, 0.0, 0.0), (1.0, 0.0, 0.25))
+    for name in set(names):
+        assert obs.reading(name) == float(d[names.index(name)])
+    with pytest.raises(ValueError, match="no sensor called 'L3'; the sensors are"):
+        obs.reading("L3")
