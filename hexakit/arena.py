@@ -32,9 +32,12 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
-from hexakit.errors import InputError
+from hexakit.errors import BatchError, InputError
+
+if TYPE_CHECKING:
+    from hexakit.simlog import SimLog
 from hexakit.files import write_atomically
 
 COLUMNS = (
@@ -229,7 +232,19 @@ def run_task(task: Task) -> dict[str, str]:
 def run_tasks(tasks: Sequence[Task]) -> list[dict[str, str]]:
     """Run ``tasks`` stepped together (:func:`~hexakit.sim.run_batch`: each run's log is
     its run's alone, so each row is :func:`run_task`'s but for the wall time, here the
-    run's share of the batch's); their rows, in order."""
+    run's share of the batch's); their rows, in order.
+
+    Raises :class:`~hexakit.errors.BatchError` naming the tasks whose runs failed (the
+    others finished; :func:`run_arena` keeps their rows)."""
+    rows, error = _batch_rows(tasks)
+    if error is not None:
+        raise error
+    return rows
+
+
+def _batch_rows(tasks: Sequence[Task]) -> tuple[list[dict[str, str]], BatchError | None]:
+    """:func:`run_tasks`: the rows of the runs that finished, and the error naming the
+    tasks whose runs failed (None if none did)."""
     from hexakit.sim import controller_for, run_batch
     from hexakit.simlog import metrics
 
@@ -238,11 +253,22 @@ def run_tasks(tasks: Sequence[Task]) -> list[dict[str, str]]:
         controller_for(sc, t.controller, dict(t.params), "--sweep")
         for t, (sc, _) in zip(tasks, fields, strict=True)
     ]
-    logs = run_batch([sc for sc, _ in fields], controllers)
-    return [
+    error = None
+    logs: list[SimLog | None]
+    try:
+        logs = list(run_batch([sc for sc, _ in fields], controllers))
+    except BatchError as exc:  # name the tasks; the logs stay here (they are not rows)
+        failed = "; ".join(
+            f"{tasks[i].task_id}: {type(e).__name__}: {e}" for i, e in sorted(exc.failures.items())
+        )
+        error = BatchError(f"bench: a run failed ({failed})", exc.failures, [])
+        logs = [None if i in exc.failures else log for i, log in enumerate(exc.logs)]
+    rows = [
         _row(t, metrics(log), shortest, log.wall_time_s)
         for t, (_, shortest), log in zip(tasks, fields, logs, strict=True)
+        if log is not None
     ]
+    return rows, error
 
 
 def _row(task: Task, m: dict[str, Any], shortest: float, wall: float) -> dict[str, str]:
@@ -342,8 +368,10 @@ def run_arena(
     describes). ``progress(done, total)`` is called per batch.
 
     The tasks go to the workers in batches of at most ``batch`` (:func:`run_tasks`; 1:
-    each task alone, :func:`run_task`), as many batches as workers or a multiple of it,
-    of equal sizes (to one task), so that every worker has the same share.
+    each task alone, :func:`run_task`), as many batches as ``jobs`` (default the cores;
+    with an ``executor`` and no ``jobs``, as few as ``batch`` allows) or a multiple of it,
+    their sizes within one task of each other. A batch with a failed run keeps the rows of
+    its finished runs, then raises its :class:`~hexakit.errors.BatchError`.
     """
     if not (isinstance(batch, int) and not isinstance(batch, bool) and batch >= 1):
         raise InputError(f"run_arena: batch must be a whole number >= 1, got {batch!r}")
@@ -370,22 +398,19 @@ def run_arena(
     pool: cf.Executor = (
         executor if executor is not None else cf.ProcessPoolExecutor(jobs or os.cpu_count() or 1)
     )
-    # As many batches as there are workers, or a multiple: each worker gets the same share.
-    workers = jobs or os.cpu_count() or 1
-    count = workers * math.ceil(len(todo) / (workers * batch)) if todo else 0
-    size = max(1, math.ceil(len(todo) / count)) if count else 1
-    chunks = [todo[i : i + size] for i in range(0, len(todo), size)]
-    futures: list[cf.Future[list[dict[str, str]]]] = []
+    chunks = _chunks(todo, batch, jobs or (None if executor else os.cpu_count()))
+    futures: list[cf.Future[tuple[list[dict[str, str]], BatchError | None]]] = []
     try:
-        futures = [
-            pool.submit(run_tasks, c) if size > 1 else pool.submit(_alone, c) for c in chunks
-        ]
+        futures = [pool.submit(_batch_rows if len(c) > 1 else _alone, c) for c in chunks]
         if progress is not None:
             progress(len(rows), total)
         for fut in cf.as_completed(futures):
-            for row in fut.result():
+            done_rows, error = fut.result()
+            for row in done_rows:  # (a failed batch's finished runs are kept too)
                 sink.append(row)
                 rows.append(row)
+            if error is not None:
+                raise error
             if progress is not None:
                 progress(len(rows), total)
     except BaseException:
@@ -399,9 +424,27 @@ def run_arena(
     return sorted(rows, key=lambda r: r["task_id"])
 
 
-def _alone(tasks: Sequence[Task]) -> list[dict[str, str]]:
+def _alone(tasks: Sequence[Task]) -> tuple[list[dict[str, str]], BatchError | None]:
     """:func:`run_task` of each of ``tasks`` (a batch of one: the loop alone is faster)."""
-    return [run_task(t) for t in tasks]
+    return [run_task(t) for t in tasks], None
+
+
+def _chunks(todo: Sequence[Task], batch: int, workers: int | None) -> list[list[Task]]:
+    """``todo`` in batches of at most ``batch``: as many as ``workers`` or a multiple of
+    it (each worker the same share; one per task when that is fewer), their sizes within
+    one of each other. With the workers unknown (another executor's), as few batches as
+    ``batch`` allows."""
+    if not todo:
+        return []
+    per = workers if workers is not None and workers >= 1 else 1
+    count = min(per * math.ceil(len(todo) / (per * batch)), len(todo))
+    base, extra = divmod(len(todo), count)
+    out, start = [], 0
+    for k in range(count):
+        size = base + (1 if k < extra else 0)
+        out.append(list(todo[start : start + size]))
+        start += size
+    return out
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:

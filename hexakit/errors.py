@@ -48,3 +48,7 @@ class BatchError(HexakitError):
         super().__init__(message)
         self.failures = failures
         self.logs = logs
+
+    def __reduce__(self) -> tuple[type[BatchError], tuple[str, dict[int, BaseException], list]]:  # type: ignore[type-arg]
+        """Pickled whole (a process pool sends it back to the caller)."""
+        return (BatchError, (str(self), self.failures, self.logs))

@@ -130,7 +130,7 @@ def test_a_run_that_fails_stops_and_the_others_finish() -> None:
     assert isinstance(err.failures[3], InputError) and "finite" in str(err.failures[3])
     text = str(err)
     assert "3 of 5 runs failed, the other 2 finished" in text
-    assert "run 1 ('multi', controller 'faulty') at t = 0.30 s" in text
+    assert "run 1 ('multi', controller 'faulty') in the tick from t = 0.30 s" in text
     assert "decide() must return a MotionCommand, got NoneType" in text
     logs = err.logs
     assert logs[4] is None  # it failed in its first tick: nothing to log
@@ -185,3 +185,45 @@ def test_a_mixed_batch_of_24_runs_is_each_run_alone() -> None:
     assert {log.stop_reason for log in logs} == {"duration", "max_steps"}
     for sc, name, log in zip(scenes, controllers, logs, strict=True):
         assert_same_log(log, Simulation(sc, controller_for(sc, name), config).run())
+
+
+def test_a_batch_error_pickles_whole() -> None:
+    """A process pool sends it back to the caller (the arena's workers)."""
+    import pickle
+
+    err = BatchError("run_batch: 1 of 2 runs failed", {1: InputError("bad")}, [None, None])
+    back = pickle.loads(pickle.dumps(err))
+    assert str(back) == str(err) and back.logs == [None, None]
+    assert isinstance(back.failures[1], InputError) and str(back.failures[1]) == "bad"
+
+
+def test_a_failed_run_is_over_and_says_when_its_failing_tick_began() -> None:
+    """Stepped by hand: the failing tick raises, then the run is done (no half tick is
+    stepped again), its last record says why, and the time is the failing tick's start."""
+    sim = Simulation(load("front"), Faulty(0.25, lambda: None), SimConfig(max_steps=60))
+    with pytest.raises(InputError, match=r"got NoneType at t = 0\.25 s"):
+        while sim.step():
+            pass
+    assert sim.done and sim.failed_at_s == pytest.approx(0.25)
+    again = sim.step()  # over: the record of its end, not another tick
+    assert again.done and again.stop_reason == "error" and not again
+    assert sim.log().t[-1] == pytest.approx(0.25)
+
+
+class BrokenLog(Faulty):
+    """Fails at 0.2 s, and its events cannot be read afterwards (the log asks for them)."""
+
+    @property
+    def events(self) -> list:  # type: ignore[type-arg]
+        raise RuntimeError("events broke")
+
+
+def test_a_failed_run_whose_log_cannot_be_made_is_none_and_the_others_are_kept() -> None:
+    config = SimConfig(max_steps=40)
+    with pytest.raises(BatchError) as caught:
+        run_batch(["front", "front-left"], [BrokenLog(0.2, nan_command), "iwa"], config)
+    err = caught.value
+    assert err.logs[0] is None and err.logs[1] is not None
+    assert "its log could not be made: RuntimeError: events broke" in str(err)
+    alone = Simulation(load("front-left"), make_controller("iwa", {}, "test"), config).run()
+    assert_same_log(err.logs[1], alone)

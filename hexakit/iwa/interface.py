@@ -141,7 +141,11 @@ class Observation:
     sensors: tuple[SensorInfo, ...] = ()
 
     def reading(self, name: str) -> float:
-        """The distance (m) of the sensor called ``name`` (ValueError: no such sensor)."""
+        """The distance (m) of the sensor called ``name`` (ValueError: no such sensor).
+
+        Read from a table of :attr:`distances` made at the first call: an observation is
+        a record of one moment, its readings not changed after (they are not, in the
+        loop)."""
         try:
             return self._by_name[name]
         except KeyError:
@@ -155,8 +159,13 @@ class Observation:
         """Each sensor's distance by its name (the first of a name), made once: a
         controller reads seven or so each decision."""
         by_name: dict[str, float] = {}
-        values = np.asarray(self.distances, dtype=np.float64).tolist()
-        for name, d in zip(self.sensor_names, values, strict=False):
+        values = np.asarray(self.distances, dtype=np.float64).reshape(-1).tolist()
+        if len(values) != len(self.sensor_names):
+            raise ValueError(
+                f"Observation: {len(self.sensor_names)} sensor names for {len(values)} "
+                "distances; there must be one distance per name"
+            )
+        for name, d in zip(self.sensor_names, values, strict=True):
             by_name.setdefault(name, d)
         return by_name
 

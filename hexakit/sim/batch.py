@@ -104,8 +104,8 @@ def run_batch(
     BatchError
         Some runs failed (the others finished): its ``logs`` are every run's, a failed
         run's up to its last complete tick (``stop_reason = "error"``, the error in its
-        ``meta["error"]``) or None if it failed in its first tick; ``failures`` maps each
-        failed run's index to its exception.
+        ``meta["error"]``) or None if it failed in its first tick (or its log could not be
+        made); ``failures`` maps each failed run's index to its exception.
 
     Examples
     --------
@@ -165,6 +165,7 @@ def run_batch(
         t0 = time.perf_counter()
         running = [s for g in groups.values() for s in g.sims]
         for s in running:
+            s._tick_start_s = s.time_s
             try:
                 s._sense()
             except Exception as exc:
@@ -207,18 +208,31 @@ def run_batch(
             if not groups[key].drop_finished():
                 del groups[key]
     if failures:
-        logs = [s.log() if s._cols.n else None for s in sims]
+        logs = [_log_of_failed(s) if i in failures else s.log() for i, s in enumerate(sims)]
         raise BatchError(_failure_message(sims, failures), failures, logs) from next(
             iter(failures.values())
         )
     return [s.log() for s in sims]
 
 
+def _log_of_failed(s: Simulation) -> SimLog | None:
+    """A failed run's log up to its last complete tick; None when it has none, or when
+    making it fails too (the log asks the controller for its events and map, which may be
+    what broke: that second error is added to the run's)."""
+    if not s._cols.n:
+        return None
+    try:
+        return s.log()
+    except Exception as exc:
+        s.error = f"{s.error}; and its log could not be made: {type(exc).__name__}: {exc}"
+        return None
+
+
 def _failure_message(sims: list[Simulation], failures: dict[int, BaseException]) -> str:
     """One line naming every failed run: index, scene, controller, time, error."""
     parts = [
-        f"run {i} ({sims[i].scenario.name!r}, controller {sims[i].brain.name!r}) at "
-        f"t = {sims[i].time_s:.2f} s: {sims[i].error}"
+        f"run {i} ({sims[i].scenario.name!r}, controller {sims[i].brain.name!r}) in the "
+        f"tick from t = {sims[i].failed_at_s:.2f} s: {sims[i].error}"
         for i in sorted(failures)
     ]
     rest = len(sims) - len(failures)

@@ -35,6 +35,7 @@ log row (:meth:`Simulation._after_joints`); each log is the log of its run alone
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -260,6 +261,9 @@ class Simulation:
         self.stop_reason = "duration"
         self.error: str | None = None
         """What stopped the run when it failed (``"InputError: ..."``), else None."""
+        self.failed_at_s = math.nan
+        """When the tick that failed began, s (NaN: none failed)."""
+        self._tick_start_s = 0.0
         self.last_tick: Tick | None = None
         """The record of the last tick stepped (None before the first)."""
         self._contacts_seen = 0
@@ -337,30 +341,38 @@ class Simulation:
 
         Once the run is over (goal, duration or step cap) the run is not stepped again:
         the last tick's record comes back, its ``done`` True. A :class:`Tick` is true while
-        the run goes on, so ``while sim.step(): ...`` runs a simulation to its end."""
+        the run goes on, so ``while sim.step(): ...`` runs a simulation to its end. A tick
+        that raises (a controller's bad output, say) ends the run there: the error is
+        raised, and the run is done with ``stop_reason = "error"`` (:attr:`error`)."""
         if self.done:
             return self._ended()
+        self._tick_start_s = self.time_s
         t0 = time.perf_counter()
-        cfg = self.config
-        self._sense()
-        out = self.gait.step(cfg.gait_dt_s, self.command, self._walk_ground, self._walk_footholds)
-        load = gravity_load(out.joints, self._support_prev, self.geometry, cfg)
-        res = self.joints.advance(out.joints, cfg.servo_substeps, load)
-        points = robot_points(res.theta, self.geometry)
-        centre = self._centre()
-        # How the body rests on these feet (the margin is the log's to compute).
-        rest = rest_on_ground_unchecked(
-            points[:, 3],
-            np.array(centre),
-            self._ground_height,
-            np.array(self._attitude[0]),
-            np.array(self._attitude[1]),
-            self._com,
-            CONTACT_TOLERANCE_M,
-            with_margin=False,
-        )
-        band = band_of_points(self._plate, rest.z_m, rest.roll, rest.pitch, points)
-        tick = self._after_joints(out.joints, out.clipped, res, points, centre, rest, band)
+        try:
+            cfg = self.config
+            self._sense()
+            walk = self._walk_ground, self._walk_footholds
+            out = self.gait.step(cfg.gait_dt_s, self.command, *walk)
+            load = gravity_load(out.joints, self._support_prev, self.geometry, cfg)
+            res = self.joints.advance(out.joints, cfg.servo_substeps, load)
+            points = robot_points(res.theta, self.geometry)
+            centre = self._centre()
+            # How the body rests on these feet (the margin is the log's to compute).
+            rest = rest_on_ground_unchecked(
+                points[:, 3],
+                np.array(centre),
+                self._ground_height,
+                np.array(self._attitude[0]),
+                np.array(self._attitude[1]),
+                self._com,
+                CONTACT_TOLERANCE_M,
+                with_margin=False,
+            )
+            band = band_of_points(self._plate, rest.z_m, rest.roll, rest.pitch, points)
+            tick = self._after_joints(out.joints, out.clipped, res, points, centre, rest, band)
+        except Exception as exc:  # the run stops here; its log keeps every tick completed
+            self._fail(exc)
+            raise
         self._wall += time.perf_counter() - t0
         return tick
 
@@ -506,10 +518,14 @@ class Simulation:
         return tick
 
     def _fail(self, exc: BaseException) -> None:
-        """The run stops on ``exc``: done, ``stop_reason = "error"``, :attr:`error` set
-        (its log holds every tick completed before it)."""
+        """The run stops on ``exc``, raised in the tick from :attr:`failed_at_s`: done,
+        ``stop_reason = "error"``, :attr:`error` set. Its log holds every tick completed
+        before it (the world's contacts may hold the failing tick's too)."""
         self.done, self.stop_reason = True, "error"
         self.error = f"{type(exc).__name__}: {exc}"
+        self.failed_at_s = self._tick_start_s
+        with contextlib.suppress(Exception):  # (the controller's state may be what broke)
+            self.last_tick = self._ended()
 
     def set_duration(self, duration_s: float) -> None:
         """Run for ``duration_s`` (s, at most one day) instead of the scenario's duration."""
@@ -546,9 +562,6 @@ class Simulation:
         except KeyboardInterrupt:
             self.done, self.stop_reason = True, "interrupted"
             self.last_tick = self._ended()
-            raise
-        except Exception as exc:  # the log keeps every tick completed, and says why
-            self._fail(exc)
             raise
         if progress is not None:
             progress(self.time_s)

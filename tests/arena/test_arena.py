@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from hexakit import arena
 from hexakit.cli import main
@@ -193,3 +195,47 @@ def test_a_bad_batch_size_is_refused(tmp_path: Path) -> None:
     for bad in (0, -2, 1.5, True):
         with pytest.raises(InputError, match="batch must be a whole number >= 1"):
             arena.run_arena(tasks, tmp_path, batch=bad)  # type: ignore[arg-type]
+
+
+def test_a_failing_run_of_a_batch_names_its_task(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hexakit.errors import BatchError
+    from hexakit.iwa import IWA
+
+    def broken(self: IWA, obs: object) -> None:
+        return None  # not a MotionCommand
+
+    monkeypatch.setattr(IWA, "decide", broken)
+    tasks = [arena.Task("iwa", (), "random:3"), arena.Task("go-to-goal", (), "random:4")]
+    with pytest.raises(BatchError, match=r"bench: a run failed \(iwa\|\{\}\|random:3: InputError"):
+        arena.run_tasks(tasks)
+
+
+def test_a_failed_batch_keeps_its_finished_runs_rows(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The arena appends the rows of a batch's finished runs before raising its error."""
+    import concurrent.futures as cf
+
+    from hexakit.errors import BatchError
+    from hexakit.iwa import IWA
+
+    monkeypatch.setattr(IWA, "decide", lambda self, obs: None)
+    tasks = [arena.Task("iwa", (), "random:3"), arena.Task("go-to-goal", (), "random:4")]
+    with cf.ThreadPoolExecutor(1) as pool, pytest.raises(BatchError, match="random:3"):
+        arena.run_arena(tasks, tmp_path, jobs=1, executor=pool)
+    rows = arena.read_runs(tmp_path / "runs.csv")
+    assert [r["task_id"] for r in rows] == [tasks[1].task_id]
+
+
+@given(st.integers(0, 300), st.integers(1, 40), st.one_of(st.none(), st.integers(1, 16)))
+def test_batches_share_the_tasks_evenly(n: int, batch: int, workers: int | None) -> None:
+    todo = [arena.Task("iwa", (), f"random:{i}") for i in range(n)]
+    chunks = arena._chunks(todo, batch, workers)
+    assert [t for c in chunks for t in c] == todo  # every task once, in order
+    sizes = [len(c) for c in chunks]
+    assert all(1 <= k <= batch for k in sizes)
+    assert not sizes or max(sizes) - min(sizes) <= 1
+    if workers is not None:  # each worker the same number of batches (or one per task)
+        assert len(chunks) % workers == 0 or len(chunks) == n
+    if workers is None and n:
+        assert len(chunks) == -(-n // batch)  # as few as the batch size allows
