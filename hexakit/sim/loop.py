@@ -308,8 +308,11 @@ class Simulation:
         """The ground's height (m, world z) under world points (x, y): the one place the
         loop asks where the ground is (the gait and the contact use it). The world's
         ground: the terrain, raised onto obstacles low enough to stand on. The loop's
-        callers pass flat float arrays of one shape: those skip the public checks."""
+        callers pass flat float arrays of one shape: those skip the public checks (and on
+        level ground, :attr:`World.level`, the answer is zeros without asking)."""
         if x.ndim == 1 and x.shape == y.shape:
+            if self.world.level:
+                return np.zeros(len(x))
             return self.world._ground_height(x, y)
         return self.world.ground_height(x, y)
 
@@ -326,7 +329,10 @@ class Simulation:
         return w[:, 0], w[:, 1]
 
     def _walk_ground(self, xy: FloatArray) -> FloatArray:
-        """The gait's view of the ground: (k, 2) walking-frame xy → (k,) world z, m."""
+        """The gait's view of the ground: (k, 2) walking-frame xy → (k,) world z, m
+        (zeros on level ground, :attr:`World.level`, wherever the points are)."""
+        if self.world.level:
+            return np.zeros(len(xy))
         return self._ground_height(*self._walk_to_world(xy))
 
     def _walk_footholds(self, xy: FloatArray) -> NDArray[np.bool_]:

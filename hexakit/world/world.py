@@ -413,6 +413,13 @@ class World:
             self._ground_terrain = self.terrain
         return self._standable_prisms
 
+    @property
+    def level(self) -> bool:
+        """True when the ground is at z = 0 everywhere: flat terrain and no obstacle a
+        foot could stand on (then :meth:`ground_height` is 0 at every point, and the loop
+        does not ask)."""
+        return isinstance(self.terrain, FlatGround) and not len(self._ground_prisms())
+
     def ground_height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
         """The height a foot stands on at (x, y): world frame, m in, world z in m out.
 

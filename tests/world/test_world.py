@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from hexakit.geometry import phantomx
@@ -86,3 +87,23 @@ def test_obstacle_geometry() -> None:
     assert tri.outline().tolist() == [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]  # counter-clockwise
     assert tri.centre == (pytest.approx(1 / 3), pytest.approx(1 / 3))
     assert not is_convex([[0, 0], [2, 0], [1, 0.2], [1, 1]])
+
+
+def test_a_world_is_level_exactly_when_its_ground_is_zero_everywhere() -> None:
+    """Flat terrain with only obstacles too tall to stand on: level, ground 0 everywhere
+    (the loop then does not ask); a box low enough to stand on, or a ramp: not level."""
+    from hexakit.world import FlatGround, Ramp
+    from hexakit.world.world import STANDABLE_MAX_M
+
+    rng = np.random.default_rng(5)
+    x, y = rng.uniform(-2, 2, 400), rng.uniform(-2, 2, 400)
+    tall = World(ROBOT, (Box(1.0, 0.0, 0.4, 0.4, 0.0, height=0.3), Circle(-1.0, 0.5, 0.3, 0.2)))
+    assert tall.level and not tall.ground_height(x, y).any()
+    low = World(ROBOT, (Box(1.0, 0.0, 2.0, 2.0, 0.0, height=0.5 * STANDABLE_MAX_M),))
+    assert not low.level and low.ground_height(x, y).any()
+    assert World(ROBOT).level
+    sloped = World(ROBOT)
+    sloped.terrain = Ramp(0.0, 1.0, 0.1)
+    assert not sloped.level
+    sloped.terrain = FlatGround()
+    assert sloped.level
