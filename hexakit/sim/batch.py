@@ -301,11 +301,24 @@ class _Group:
     @staticmethod
     def _ask(sims: list[Simulation], method: str) -> BatchQuery:
         """A question about several runs' walking-frame points, put to each run's own
-        world (``Simulation._walk_ground`` or ``_walk_footholds``) robot by robot."""
+        world (``Simulation._walk_ground`` or ``_walk_footholds``) robot by robot: one
+        question per robot with all its rows' points, as the gait of one robot asks it
+        (the answers are point by point, so they are the same however they are grouped)."""
 
         def query(rows: NDArray[np.intp], xy: FloatArray) -> NDArray[np.generic]:
-            answers = [getattr(sims[r], method)(p) for r, p in zip(rows.tolist(), xy, strict=True)]
-            return np.stack(answers)
+            robots = rows.tolist()
+            if len(set(robots)) == len(robots):  # a row per robot
+                ask = [getattr(sims[r], method) for r in robots]
+                return np.stack([f(p) for f, p in zip(ask, xy, strict=True)])
+            out: NDArray[np.generic] | None = None
+            for r in dict.fromkeys(robots):  # each robot once, in order
+                mine = np.flatnonzero(rows == r)
+                answer = getattr(sims[r], method)(xy[mine].reshape(-1, 2))
+                if out is None:
+                    out = np.empty(xy.shape[:-1], dtype=np.asarray(answer).dtype)
+                out[mine] = np.asarray(answer).reshape(len(mine), -1)
+            assert out is not None
+            return out
 
         return query
 
