@@ -48,10 +48,11 @@ def containing(prisms: Prisms, x: FloatArray, y: FloatArray) -> Pairs:
     return prisms._holding(p, o, x[p], y[p])
 
 
-def ray_spans(
+def ray_box_pairs(
     prisms: Prisms, origin: FloatArray, direction: FloatArray, length: FloatArray
-) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
-    """:meth:`Prisms.ray_spans` with every obstacle's bounding box tested (no grid)."""
+) -> Pairs:
+    """The pairs (ray, obstacle) whose bounding boxes meet, every box tested (rays as
+    :meth:`Prisms.ray_spans` takes them)."""
     end = origin + direction * length[:, None]
     lo, hi = np.minimum(origin, end), np.maximum(origin, end)
     b = prisms.bbox
@@ -62,7 +63,15 @@ def ray_spans(
         & (hi[:, None, 1] >= b[:, 1])
     )
     r, k = np.nonzero(near)
-    return prisms._spans(r.astype(np.intp), k.astype(np.intp), origin, direction, length)
+    return r.astype(np.intp), k.astype(np.intp)
+
+
+def ray_spans(
+    prisms: Prisms, origin: FloatArray, direction: FloatArray, length: FloatArray
+) -> tuple[NDArray[np.intp], NDArray[np.intp], FloatArray, FloatArray]:
+    """:meth:`Prisms.ray_spans` with every obstacle's bounding box tested (no grid)."""
+    r, k = ray_box_pairs(prisms, origin, direction, length)
+    return prisms._spans(r, k, origin, direction, length)
 
 
 def brute_force(prisms: Prisms) -> Prisms:

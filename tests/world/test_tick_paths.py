@@ -23,7 +23,7 @@ from hexakit.world.sensors import (
 )
 from hexakit.world.terrain import Terrain
 from hexakit.world.world import STANDABLE_MAX_M
-from tests.world.oracles import boxes_holding, containing
+from tests.world.oracles import boxes_holding, containing, ray_box_pairs
 from tests.world.test_index import fields, probe_points, ray_arrays, rays
 
 ROBOT = phantomx()
@@ -178,16 +178,7 @@ def test_the_spans_are_those_of_the_plain_equations(
 ) -> None:
     prisms = Prisms(field)
     origin, direction, length = ray_arrays(field, drawn, data)
-    end = origin + direction * length[:, None]
-    lo, hi = np.minimum(origin, end), np.maximum(origin, end)
-    b = prisms.bbox
-    near = (
-        (lo[:, None, 0] <= b[:, 2])
-        & (hi[:, None, 0] >= b[:, 0])
-        & (lo[:, None, 1] <= b[:, 3])
-        & (hi[:, None, 1] >= b[:, 1])
-    )
-    r, k = np.nonzero(near)
+    r, k = ray_box_pairs(prisms, origin, direction, length)
     got = prisms._spans(r, k, origin, direction, length)
     want = _spans_plain(prisms, r, k, origin, direction, length)
     for g, w in zip(got, want, strict=True):
