@@ -313,7 +313,7 @@ class Simulation:
         if x.ndim == 1 and x.shape == y.shape:
             if self.world.level:
                 return np.zeros(len(x))
-            return self.world._ground_height(x, y)
+            return self.world.ground_height_unchecked(x, y)
         return self.world.ground_height(x, y)
 
     def _walk_to_world(self, xy: FloatArray) -> tuple[FloatArray, FloatArray]:

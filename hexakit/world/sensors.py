@@ -521,7 +521,7 @@ class ProximitySensors:
         base = float(np.asarray(world.terrain.height_at(x0, y0))) + height_offset_m
         rays = world_rays(self._body_rays, (x0, y0, yaw0), base, roll, pitch)
         check_tilt(rays.tilt)  # (a beam turned past the vertical by the body's attitude)
-        return world._raycast_many(rays.start, rays.bearing, rays.tilt, rays.length)
+        return world.raycast_many_unchecked(rays.start, rays.bearing, rays.tilt, rays.length)
 
     def _distance(self, m: SensorMount, nearest_m: float) -> float:
         """Sensor ``m``'s reading (m) when its nearest ray reads ``nearest_m`` (a ray that

@@ -434,11 +434,13 @@ class World:
         if xa.shape != ya.shape:
             xa, ya = np.broadcast_arrays(xa, ya)
         if xa.ndim == 1:  # (the gait's and the contact's points: no reshaping)
-            return self._ground_height(xa, ya)
-        return self._ground_height(xa.reshape(-1), ya.reshape(-1)).reshape(xa.shape)
+            return self.ground_height_unchecked(xa, ya)
+        return self.ground_height_unchecked(xa.reshape(-1), ya.reshape(-1)).reshape(xa.shape)
 
-    def _ground_height(self, x: FloatArray, y: FloatArray) -> FloatArray:
-        """:meth:`ground_height` of flat float arrays ``x``, ``y`` ``(n,)`` (m), unchecked."""
+    def ground_height_unchecked(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        """:meth:`ground_height` of flat float arrays ``x``, ``y`` ``(n,)`` (m, world
+        frame), without its checks: for callers whose points are already such arrays (the
+        loop's gait and contact questions, every tick)."""
         if isinstance(self.terrain, FlatGround):
             z = np.zeros(len(x))
         else:
@@ -553,13 +555,14 @@ class World:
         n = len(start)
         bearing, tilt, length = (_per_ray(v, n) for v in (bearing, tilt, length))
         check_tilt(tilt)
-        return self._raycast_many(start, bearing, tilt, length)
+        return self.raycast_many_unchecked(start, bearing, tilt, length)
 
-    def _raycast_many(
+    def raycast_many_unchecked(
         self, start: FloatArray, bearing: FloatArray, tilt: FloatArray, length: FloatArray
     ) -> RayHits:
-        """:meth:`raycast_many` of checked arrays: ``start`` ``(n, 3)``, the others ``(n,)``
-        float arrays (m, rad, world frame), |tilt| < 90°."""
+        """:meth:`raycast_many` without its checks, for callers that made the rays
+        themselves (the sensors): ``start`` ``(n, 3)``, the others ``(n,)`` float arrays
+        (m, rad, world frame), every |tilt| < 90° (:func:`check_tilt`)."""
         n = len(start)
         cos_t = np.cos(tilt)
         slope = np.sin(tilt) / cos_t  # height lost per metre of horizontal travel
@@ -755,7 +758,7 @@ _OBSTACLE_FILTER = {
 def check_tilt(tilt: FloatArray) -> None:
     """Refuse rays not within ±90° of level (``tilt`` ``(n,)``, rad, positive down; NaN
     refused too): what :meth:`World.raycast_many` checks, for callers of
-    :meth:`World._raycast_many` that made their rays themselves (the sensors)."""
+    :meth:`World.raycast_many_unchecked` that made their rays themselves (the sensors)."""
     if not (np.abs(tilt) < 0.5 * math.pi).all():
         raise InputError("raycast: tilt must be within ±90° (rad, positive down)")
 
