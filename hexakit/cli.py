@@ -931,7 +931,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--batch",
         type=_whole("--batch", minimum=1, maximum=4096),
         default=None,
-        help="runs a worker steps together (default: 16; 1: each run alone)",
+        help="runs a worker steps together (default: hexakit.arena.BATCH_RUNS; 1: each run alone)",
     )
     p_bench.add_argument(
         "--scheduler", default=None, help="address of a running Dask scheduler (tcp://host:port)"

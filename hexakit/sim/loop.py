@@ -308,11 +308,8 @@ class Simulation:
         """The ground's height (m, world z) under world points (x, y): the one place the
         loop asks where the ground is (the gait and the contact use it). The world's
         ground: the terrain, raised onto obstacles low enough to stand on. The loop's
-        callers pass flat float arrays of one shape: those skip the public checks (and on
-        level ground, :attr:`World.level`, the answer is zeros without asking)."""
+        callers pass flat float arrays of one shape: those skip the public checks."""
         if x.ndim == 1 and x.shape == y.shape:
-            if self.world.level:
-                return np.zeros(len(x))
             return self.world.ground_height_unchecked(x, y)
         return self.world.ground_height(x, y)
 
